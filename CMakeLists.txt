@@ -1,0 +1,55 @@
+cmake_minimum_required(VERSION 3.25)
+project(kplan VERSION 0.1.0 LANGUAGES CXX)
+
+# kplan: complexity-aware planning as a gRPC service.
+#   core/    plain C++ library (no gRPC/protobuf)
+#   proto/   kplan.v1 API and its generated stubs
+#   server/  kplan-server; client/ the kplan CLI; tools/ table converters
+# KPLAN_BUILD_SERVICE=OFF builds only core/ and its tests (no gRPC needed).
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(KPLAN_BUILD_SERVICE "Build the gRPC server, CLI and their tests" ON)
+option(KPLAN_BUILD_TESTS "Build the test suite" ON)
+option(KPLAN_BUILD_BENCH "Build the benchmarks" ON)
+
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+find_package(absl CONFIG REQUIRED)
+find_package(spdlog CONFIG REQUIRED)
+if(KPLAN_BUILD_SERVICE)
+  find_package(Protobuf CONFIG QUIET)
+  if(NOT Protobuf_FOUND)
+    find_package(Protobuf REQUIRED)
+  endif()
+  find_package(gRPC CONFIG REQUIRED)
+endif()
+
+# Source-tree locations the tests and tools use as defaults.
+set(KPLAN_SOURCE_DIR ${CMAKE_SOURCE_DIR})
+set(KPLAN_SHARED_DIR ${CMAKE_SOURCE_DIR}/../shared)
+
+add_subdirectory(core)
+if(KPLAN_BUILD_SERVICE)
+  add_subdirectory(proto)
+  add_subdirectory(server)
+  add_subdirectory(client)
+endif()
+add_subdirectory(tools)
+
+if(KPLAN_BUILD_TESTS)
+  find_package(GTest CONFIG REQUIRED)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(KPLAN_BUILD_BENCH)
+  find_package(benchmark CONFIG REQUIRED)
+  add_subdirectory(bench)
+endif()

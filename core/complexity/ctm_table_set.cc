@@ -1,0 +1,69 @@
+#include "core/complexity/ctm_table_set.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <system_error>
+
+#include "absl/status/status.h"
+#include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "core/complexity/ctm_table_io.h"
+
+namespace kplan {
+
+absl::Status CtmTableSet::AddDirectory(const std::string& dir) {
+  std::error_code ec;
+  std::vector<std::string> paths;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string path = entry.path().string();
+    if (entry.is_regular_file() && (absl::EndsWith(path, kCtmBinaryExtension) ||
+                                    absl::EndsWith(path, ".tsv"))) {
+      paths.push_back(path);
+    }
+  }
+  if (ec) {
+    return absl::NotFoundError(
+        absl::StrCat("cannot read CTM directory ", dir, ": ", ec.message()));
+  }
+  std::sort(paths.begin(), paths.end());
+  for (const std::string& path : paths) {
+    if (absl::Status s = AddFile(path); !s.ok()) return s;
+  }
+  return absl::OkStatus();
+}
+
+absl::Status CtmTableSet::AddFile(const std::string& path) {
+  absl::StatusOr<CtmTable> table = LoadCtmTable(path);
+  if (!table.ok()) return table.status();
+  return Add(std::make_shared<const CtmTable>(*std::move(table)));
+}
+
+absl::Status CtmTableSet::Add(std::shared_ptr<const CtmTable> table) {
+  const std::string name = table->name();
+  if (!tables_.emplace(name, std::move(table)).second) {
+    return absl::AlreadyExistsError(
+        absl::StrCat("a CTM table named ", name, " is already loaded"));
+  }
+  return absl::OkStatus();
+}
+
+std::shared_ptr<const CtmTable> CtmTableSet::Find(
+    const std::string& name) const {
+  auto it = tables_.find(name);
+  return it == tables_.end() ? nullptr : it->second;
+}
+
+std::vector<std::shared_ptr<const CtmTable>> CtmTableSet::List() const {
+  std::vector<std::shared_ptr<const CtmTable>> out;
+  for (const auto& [name, table] : tables_) out.push_back(table);
+  return out;
+}
+
+std::string CtmTableSet::Names() const {
+  std::vector<std::string> names;
+  for (const auto& [name, table] : tables_) names.push_back(name);
+  return absl::StrJoin(names, ", ");
+}
+
+}  // namespace kplan

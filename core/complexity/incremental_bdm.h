@@ -1,0 +1,97 @@
+// Incremental BDM for search: extends a prefix one symbol at a time.
+//
+// BdmPrefix is a 32-byte trivially copyable value describing one prefix; a
+// search keeps one per node. IncrementalBdm (one per search) turns a prefix
+// and a symbol into the child prefix in O(1) amortized time without
+// allocating: completed blocks are kept in a shared append-only chain
+// (24 bytes per completed block, shared by all prefixes that extend it), and
+// counting a block's earlier copies walks that chain (at most
+// length / block entries).
+//
+// For every prefix it reports
+//  * Cost(): the BDM of the prefix itself (the paper's COPS node cost), and
+//  * LowerBound(): a value <= the BDM of every extension of the prefix
+//    (completed blocks only ever gain terms and counts), optionally sharpened
+//    by the final length the extension will have.
+// Cost() equals BdmEstimator::EstimateUnchecked on the same symbols up to
+// floating-point rounding (< 1e-9).
+//
+// Not thread-safe: Extend() appends to the chain. Use one per search thread.
+#ifndef KPLAN_CORE_COMPLEXITY_INCREMENTAL_BDM_H_
+#define KPLAN_CORE_COMPLEXITY_INCREMENTAL_BDM_H_
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "core/complexity/bdm.h"
+#include "core/complexity/ctm_table.h"
+#include "core/complexity/symbols.h"
+
+namespace kplan {
+
+struct BdmPrefix {
+  double full_bits = 0;  // sum over distinct completed blocks
+  // kIgnore/kRecursive: symbol -> label map of the open block, 4 bits per
+  // symbol (0xF = not seen). kCorrelated: the last 16 symbols, 4 bits each.
+  uint64_t code = 0;
+  uint32_t index = 0;         // open block's NormalizedIndex (not kCorrelated)
+  uint32_t chain = 0;         // 1 + chain entry of the last completed block
+  uint32_t length = 0;        // symbols in the prefix
+  uint8_t open_length = 0;    // symbols in the open block (not kCorrelated)
+  uint8_t open_distinct = 0;  // labels used in the open block
+};
+static_assert(sizeof(BdmPrefix) == 32);
+
+class IncrementalBdm {
+ public:
+  static absl::StatusOr<IncrementalBdm> Create(
+      std::shared_ptr<const CtmTable> table, BdmConfig config);
+
+  const BdmConfig& config() const { return config_; }
+  const CtmTable& table() const { return *table_; }
+
+  BdmPrefix Empty() const;
+  // REQUIRES: symbol < table().alphabet().
+  BdmPrefix Extend(const BdmPrefix& prefix, Symbol symbol);
+
+  // BDM of the prefix itself (0 for a prefix with no block yet).
+  double Cost(const BdmPrefix& prefix) const;
+  // <= BDM of every extension of the prefix, including itself.
+  double LowerBound(const BdmPrefix& prefix) const { return prefix.full_bits; }
+  // <= BDM of every extension to exactly `final_length` symbols: adds the
+  // least the blocks still to complete and the final tail can contribute.
+  // REQUIRES: final_length >= prefix.length.
+  double LowerBound(const BdmPrefix& prefix, uint32_t final_length) const;
+
+  // Pre-allocates room for `blocks` completed blocks.
+  void Reserve(size_t blocks) { chain_.reserve(blocks); }
+  size_t chain_size() const { return chain_.size(); }
+  size_t chain_bytes() const { return chain_.capacity() * sizeof(ChainEntry); }
+  // Forgets all completed blocks; every BdmPrefix made so far is invalid.
+  void Clear() { chain_.clear(); }
+
+ private:
+  struct ChainEntry {
+    uint64_t code;       // block identity: label map (or raw symbols)
+    uint32_t index;      // NormalizedIndex of the block at length `block`
+    uint32_t prev;       // 1 + previous entry, 0 at the chain's start
+    uint32_t max_count;  // largest multiplicity of any block in the chain
+    uint32_t count;      // copies of this block up to and including it
+  };
+  static_assert(sizeof(ChainEntry) == 24);
+
+  IncrementalBdm(std::shared_ptr<const CtmTable> table, BdmConfig config);
+  // Adds the completed block (code, index) to the chain of `prefix`.
+  void CompleteBlock(BdmPrefix& prefix, uint64_t code, uint32_t index);
+
+  std::shared_ptr<const CtmTable> table_;
+  BdmConfig config_;
+  std::vector<ChainEntry> chain_;
+  std::vector<double> log2_step_;  // log2(c + 1) - log2(c), c >= 1
+};
+
+}  // namespace kplan
+
+#endif  // KPLAN_CORE_COMPLEXITY_INCREMENTAL_BDM_H_

@@ -1,0 +1,144 @@
+// PlanSearch: one best-first engine for the three sequence searches.
+//
+//  * kCopsPaper (Algorithm 1): expands only optimal actions (Pi from the DP);
+//    priority = BDM of the prefix. Hands out complete sequences in the order
+//    the paper's uniform-cost search pops them (only heuristically sorted by
+//    complexity).
+//  * kCopsExact: optimal actions only; priority = the incremental BDM's
+//    admissible bound for extensions to T + 1 symbols (the exact BDM for a
+//    complete sequence), never below the parent's. Sequences come out in
+//    certified non-decreasing BDM.
+//  * kPsi: every action; priority = reward lost so far
+//    (V_0(s_0) - R_{0:t-1} - V_t(s_t) >= 0) + beta * the same bound, so
+//    sequences come out in non-increasing Psi = R - beta * BDM.
+//
+// The search is a Fast-Downward-style engine: Step() advances by at most
+// kCheckInterval expansions and returns whether a sequence was found or the
+// search stopped, so a driver can stream results, enforce budgets and cancel.
+// Nodes live in an arena addressed by uint32 index with parent indices (no
+// copied sequences): 40 bytes per node + 16 per open-list entry (+ 8 in kPsi
+// mode) + 24 per completed BDM block shared by all descendants. The tie rule
+// among equal priorities is OpenList's: deeper node first, then the node
+// created first.
+//
+// Thread-safety: a PlanSearch is used by one thread at a time, except
+// Cancel(), which any thread may call at any time; the search stops within
+// kCheckInterval expansions (well under 10 ms) with StopReason::kCancelled.
+#ifndef KPLAN_CORE_PLANNING_PLAN_SEARCH_H_
+#define KPLAN_CORE_PLANNING_PLAN_SEARCH_H_
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "absl/time/time.h"
+#include "core/automaton/automaton.h"
+#include "core/complexity/bdm.h"
+#include "core/complexity/ctm_table.h"
+#include "core/complexity/incremental_bdm.h"
+#include "core/planning/dynamic_programming.h"
+#include "core/planning/open_list.h"
+#include "core/planning/search_types.h"
+
+namespace kplan {
+
+enum class SearchMode { kCopsPaper, kCopsExact, kPsi };
+
+std::string_view SearchModeName(SearchMode mode);
+
+struct SearchOptions {
+  SearchMode mode = SearchMode::kCopsPaper;
+  int64_t start_state = -1;  // -1: the automaton's start state
+  BdmConfig bdm;             // recursive, block 12, min length 2
+  double beta = 0;           // kPsi only; must be finite and >= 0
+  SearchBudget budget;
+  DpOptions dp;  // used when no DpSolution is given
+};
+
+// One node of the search tree (t = prefix.length symbols chosen so far).
+struct SearchNode {
+  BdmPrefix prefix;
+  uint32_t parent;        // arena index of the parent; kNoParent at the root
+  uint32_t state_action;  // state << 4 | action that led here
+};
+static_assert(sizeof(SearchNode) == 40);
+
+class PlanSearch {
+ public:
+  static constexpr uint32_t kNoParent = 0xFFFFFFFFu;
+
+  enum class StepStatus { kInProgress, kSolution, kStopped };
+
+  // INVALID_ARGUMENT for: an invalid BDM config, a table whose alphabet is
+  // smaller than the number of actions, a bad start state or beta, negative
+  // budgets, or a DpSolution of another shape. `dp` may be shared between
+  // searches; null means solve it here.
+  static absl::StatusOr<std::unique_ptr<PlanSearch>> Create(
+      std::shared_ptr<const Automaton> automaton,
+      std::shared_ptr<const CtmTable> table, SearchOptions options,
+      std::shared_ptr<const DpSolution> dp = nullptr);
+
+  // Expands up to kCheckInterval nodes. kSolution: solution() holds the next
+  // sequence. kStopped: stop_reason() says why; further calls return
+  // kStopped.
+  StepStatus Step();
+  // REQUIRES: the last Step() returned kSolution.
+  const PlanResult& solution() const { return solution_; }
+
+  // Pull iterator: the next sequence, or nullopt once stopped.
+  std::optional<PlanResult> Next();
+  // Calls on_result for every sequence until the search stops or on_result
+  // returns false (then the stop reason is kCancelled).
+  StopReason Run(const std::function<bool(const PlanResult&)>& on_result);
+
+  // Any thread, any time.
+  void Cancel() { cancelled_.store(true, std::memory_order_relaxed); }
+
+  StopReason stop_reason() const { return stop_reason_; }
+  SearchStats stats() const;
+  const DpSolution& dp() const { return *dp_; }
+  StateId start_state() const { return start_; }
+  // Bytes of one node in the arena and per open-list entry in this mode.
+  size_t bytes_per_node() const;
+
+ private:
+  PlanSearch(std::shared_ptr<const Automaton> automaton,
+             std::shared_ptr<const DpSolution> dp, IncrementalBdm bdm,
+             SearchOptions options, StateId start);
+
+  void Stop(StopReason reason) { stop_reason_ = reason; }
+  bool CheckLimits();
+  // False if `extra` more nodes do not fit in the memory budget.
+  bool Reserve(size_t extra);
+  size_t MemoryBytes() const;
+  void Emit(uint32_t node);
+
+  std::shared_ptr<const Automaton> automaton_;
+  std::shared_ptr<const DpSolution> dp_;
+  IncrementalBdm bdm_;
+  SearchOptions options_;
+  StateId start_;
+  uint32_t steps_;  // T + 1
+  uint64_t all_actions_;
+  double beta_;
+
+  std::vector<SearchNode> nodes_;
+  std::vector<double> regret_;  // kPsi: reward lost so far, per node
+  OpenList open_;
+  PlanResult solution_;
+
+  absl::Time start_time_;
+  int64_t expanded_ = 0;
+  int64_t results_ = 0;
+  StopReason stop_reason_ = StopReason::kNone;
+  std::atomic<bool> cancelled_{false};
+};
+
+}  // namespace kplan
+
+#endif  // KPLAN_CORE_PLANNING_PLAN_SEARCH_H_
