@@ -8,7 +8,7 @@ target_link_libraries(kplan_core PUBLIC
   absl::random_random)
 
 # One folder per concept; each adds its sources with target_sources().
-foreach(module complexity ctm automaton planning)
+foreach(module ${KPLAN_MODULES})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

@@ -15,7 +15,7 @@ endfunction()
 add_library(kplan_test_support INTERFACE)
 target_include_directories(kplan_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 
-foreach(module complexity ctm automaton planning)
+foreach(module ${KPLAN_MODULES})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

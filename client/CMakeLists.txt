@@ -1,0 +1,9 @@
+# kplan: the command-line client.
+add_executable(kplan
+  main.cc
+  channel.cc
+  complexity_command.cc
+  health_command.cc
+  tables_command.cc)
+target_link_libraries(kplan PRIVATE kplan_core kplan_proto
+  absl::flags absl::flags_parse absl::flags_usage)

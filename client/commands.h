@@ -1,0 +1,17 @@
+// The kplan subcommands. Each takes the positional arguments after the
+// subcommand name and returns the process exit code.
+#ifndef KPLAN_CLIENT_COMMANDS_H_
+#define KPLAN_CLIENT_COMMANDS_H_
+
+#include <string>
+#include <vector>
+
+namespace kplan::client {
+
+int RunComplexity(const std::vector<std::string>& args);
+int RunTables(const std::vector<std::string>& args);
+int RunHealth(const std::vector<std::string>& args);
+
+}  // namespace kplan::client
+
+#endif  // KPLAN_CLIENT_COMMANDS_H_

@@ -1,0 +1,30 @@
+// kplan health: grpc.health.v1 Check of the whole server ("" service).
+// Prints the serving status; exit 0 only when SERVING, so it can serve as a
+// container health check.
+#include <cstdio>
+
+#include "client/channel.h"
+#include "client/commands.h"
+#include "grpc/health/v1/health.grpc.pb.h"
+
+namespace kplan::client {
+
+int RunHealth(const std::vector<std::string>& args) {
+  if (args.size() > 1) return UsageError("health takes at most a service name");
+  grpc::health::v1::HealthCheckRequest request;
+  if (!args.empty()) request.set_service(args[0]);
+  auto stub = grpc::health::v1::Health::NewStub(MakeChannel());
+  grpc::ClientContext context;
+  SetDeadline(context);
+  grpc::health::v1::HealthCheckResponse response;
+  grpc::Status status = stub->Check(&context, request, &response);
+  if (!status.ok()) return ReportError(status);
+  std::printf("%s\n", grpc::health::v1::HealthCheckResponse::ServingStatus_Name(
+                          response.status())
+                          .c_str());
+  return response.status() == grpc::health::v1::HealthCheckResponse::SERVING
+             ? kExitOk
+             : kExitFailure;
+}
+
+}  // namespace kplan::client

@@ -1,0 +1,32 @@
+// Maps a kplan.v1.Estimator message to a ready core estimator.
+//
+// Unset fields get their documented defaults; every error is
+// INVALID_ARGUMENT and names the field ("estimator.block ...") and value.
+#ifndef KPLAN_SERVER_ESTIMATOR_MAPPING_H_
+#define KPLAN_SERVER_ESTIMATOR_MAPPING_H_
+
+#include <memory>
+#include <optional>
+
+#include "absl/status/statusor.h"
+#include "core/complexity/bdm.h"
+#include "core/complexity/ctm_table_set.h"
+#include "core/complexity/estimator.h"
+#include "kplan/v1/complexity.pb.h"
+
+namespace kplan::server {
+
+struct ResolvedEstimator {
+  std::unique_ptr<ComplexityEstimator> estimator;
+  // Set for BDM: the same estimator, with its decomposition API.
+  const BdmEstimator* bdm = nullptr;
+  // The request's estimator with every default filled in.
+  v1::Estimator effective;
+};
+
+absl::StatusOr<ResolvedEstimator> ResolveEstimator(const v1::Estimator& proto,
+                                                   const CtmTableSet& tables);
+
+}  // namespace kplan::server
+
+#endif  // KPLAN_SERVER_ESTIMATOR_MAPPING_H_

@@ -1,0 +1,152 @@
+// kplan-server: serves kplan.v1.Planner, grpc.health.v1 and server
+// reflection. CTM tables are loaded once at start and shared read-only by all
+// requests. SIGTERM/SIGINT: health turns NOT_SERVING, in-flight RPCs get
+// --drain_seconds to finish, then the server exits 0.
+#include <pthread.h>
+#include <signal.h>
+
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "absl/flags/flag.h"
+#include "absl/flags/parse.h"
+#include "absl/flags/usage.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "absl/time/clock.h"
+#include "absl/time/time.h"
+#include "core/complexity/ctm_table_set.h"
+#include "grpcpp/ext/proto_server_reflection_plugin.h"
+#include "grpcpp/grpcpp.h"
+#include "grpcpp/health_check_service_interface.h"
+#include "server/planner_service.h"
+#include "server/server_limits.h"
+#include "spdlog/sinks/stdout_color_sinks.h"
+#include "spdlog/spdlog.h"
+
+ABSL_FLAG(std::string, host, "0.0.0.0", "Address to listen on");
+ABSL_FLAG(int, port, 50051, "Port to listen on (0: pick a free port)");
+ABSL_FLAG(std::string, ctm_dir, KPLAN_CTM_DIR,
+          "Directory of CTM tables (*.kctm, *.tsv) to load; empty for none");
+ABSL_FLAG(std::vector<std::string>, ctm_tables, {},
+          "Extra CTM table files to load (comma-separated)");
+ABSL_FLAG(int, max_batch_sequences, 10000,
+          "Most sequences in one EstimateComplexity request");
+ABSL_FLAG(int, max_sequence_length, 100000, "Longest sequence, in symbols");
+ABSL_FLAG(int, max_message_bytes, 16 << 20, "Largest request message");
+ABSL_FLAG(double, drain_seconds, 5.0,
+          "On SIGTERM, time in-flight requests get to finish");
+ABSL_FLAG(std::string, log_level, "info",
+          "trace, debug, info, warn, error or off");
+
+namespace {
+
+absl::Status LoadTables(kplan::CtmTableSet& tables) {
+  const std::string dir = absl::GetFlag(FLAGS_ctm_dir);
+  if (!dir.empty()) {
+    if (absl::Status s = tables.AddDirectory(dir); !s.ok()) {
+      if (!absl::IsNotFound(s)) return s;
+      spdlog::warn("CTM directory {} not found; no tables from it", dir);
+    }
+  }
+  for (const std::string& path : absl::GetFlag(FLAGS_ctm_tables)) {
+    if (absl::Status s = tables.AddFile(path); !s.ok()) return s;
+  }
+  return absl::OkStatus();
+}
+
+int Run() {
+  kplan::CtmTableSet tables;
+  const absl::Time load_start = absl::Now();
+  if (absl::Status s = LoadTables(tables); !s.ok()) {
+    spdlog::critical("loading CTM tables failed: {}", s.ToString());
+    return 1;
+  }
+  for (const auto& t : tables.List()) {
+    spdlog::info("table {}: alphabet {}, lengths 1..{}, {} rows ({})",
+                 t->name(), t->alphabet(), t->max_length(), t->rows(),
+                 t->provenance().method);
+  }
+  if (tables.empty()) {
+    spdlog::warn(
+        "no CTM tables loaded: BDM requests will fail; pass "
+        "--ctm_dir or --ctm_tables");
+  }
+  spdlog::info("loaded {} tables in {:.1f} ms", tables.size(),
+               absl::ToDoubleMilliseconds(absl::Now() - load_start));
+
+  kplan::server::ServerLimits limits;
+  limits.max_batch_sequences = absl::GetFlag(FLAGS_max_batch_sequences);
+  limits.max_sequence_length = absl::GetFlag(FLAGS_max_sequence_length);
+  limits.max_message_bytes = absl::GetFlag(FLAGS_max_message_bytes);
+  kplan::server::PlannerService service(&tables, limits);
+
+  grpc::EnableDefaultHealthCheckService(true);
+  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  grpc::ServerBuilder builder;
+  const std::string address =
+      absl::StrCat(absl::GetFlag(FLAGS_host), ":", absl::GetFlag(FLAGS_port));
+  int bound_port = 0;
+  builder.AddListeningPort(address, grpc::InsecureServerCredentials(),
+                           &bound_port);
+  builder.SetMaxReceiveMessageSize(limits.max_message_bytes);
+  builder.RegisterService(&service);
+  std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
+  if (server == nullptr || bound_port == 0) {
+    spdlog::critical("cannot listen on {}", address);
+    return 1;
+  }
+  server->GetHealthCheckService()->SetServingStatus(true);
+  // Tests and scripts read this line to learn the port (with --port=0).
+  std::printf("kplan-server listening on %s:%d\n",
+              absl::GetFlag(FLAGS_host).c_str(), bound_port);
+  std::fflush(stdout);
+  spdlog::info("kplan-server {} listening on {}:{}", KPLAN_VERSION,
+               absl::GetFlag(FLAGS_host), bound_port);
+
+  // Signals are blocked in every thread (see main), so only this one sees
+  // them, outside of signal-handler context.
+  std::thread shutdown([&server] {
+    sigset_t set;
+    sigemptyset(&set);
+    sigaddset(&set, SIGINT);
+    sigaddset(&set, SIGTERM);
+    int sig = 0;
+    sigwait(&set, &sig);
+    const double drain = absl::GetFlag(FLAGS_drain_seconds);
+    spdlog::info("signal {}: draining for up to {:.1f} s", sig, drain);
+    server->GetHealthCheckService()->SetServingStatus(false);
+    server->Shutdown(
+        std::chrono::system_clock::now() +
+        std::chrono::milliseconds(static_cast<int64_t>(drain * 1000)));
+  });
+  server->Wait();
+  shutdown.join();
+  spdlog::info("kplan-server stopped");
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  absl::SetProgramUsageMessage(
+      "Serves kplan.v1.Planner.\n  kplan-server [--port=50051] "
+      "[--ctm_dir=DIR] [--ctm_tables=FILE,...]");
+  absl::ParseCommandLine(argc, argv);
+  // Logs go to stderr; stdout carries only the "listening on" line.
+  spdlog::set_default_logger(spdlog::stderr_color_mt("kplan"));
+  const auto level = spdlog::level::from_str(absl::GetFlag(FLAGS_log_level));
+  spdlog::set_level(level);
+  spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%e %^%l%$ %v");
+  // Block the shutdown signals before gRPC starts threads, so they inherit
+  // the mask and the signal goes to the waiting thread.
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  return Run();
+}

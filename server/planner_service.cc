@@ -1,0 +1,139 @@
+#include "server/planner_service.h"
+
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/strings/escaping.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "server/estimator_mapping.h"
+#include "server/request_log.h"
+#include "server/table_info.h"
+
+namespace kplan::server {
+
+grpc::Status ToGrpc(const absl::Status& status) {
+  if (status.ok()) return grpc::Status::OK;
+  return grpc::Status(static_cast<grpc::StatusCode>(status.code()),
+                      std::string(status.message()));
+}
+
+PlannerService::PlannerService(const CtmTableSet* tables, ServerLimits limits)
+    : tables_(tables), limits_(limits) {}
+
+grpc::Status PlannerService::Estimate(
+    const v1::EstimateComplexityRequest& request,
+    v1::EstimateComplexityResponse* response) const {
+  const int n = request.sequences_size();
+  if (n == 0) {
+    return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                        "sequences must not be empty");
+  }
+  if (n > limits_.max_batch_sequences) {
+    return grpc::Status(
+        grpc::StatusCode::INVALID_ARGUMENT,
+        absl::StrFormat("sequences has %d entries; the limit is %d per request",
+                        n, limits_.max_batch_sequences));
+  }
+  absl::StatusOr<ResolvedEstimator> resolved =
+      ResolveEstimator(request.estimator(), *tables_);
+  if (!resolved.ok()) return ToGrpc(resolved.status());
+  if (request.include_blocks() && resolved->bdm == nullptr) {
+    return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                        "include_blocks needs a BDM estimator, got LZ76");
+  }
+  const int alphabet = resolved->estimator->alphabet();
+  std::vector<BdmTerm> terms;
+  std::vector<Symbol> symbols;
+  for (int i = 0; i < n; ++i) {
+    const std::string& digits = request.sequences(i);
+    if (digits.empty()) {
+      return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                          absl::StrFormat("sequences[%d] is empty", i));
+    }
+    if (digits.size() > static_cast<size_t>(limits_.max_sequence_length)) {
+      return grpc::Status(
+          grpc::StatusCode::INVALID_ARGUMENT,
+          absl::StrFormat("sequences[%d] has %d symbols; the limit is %d", i,
+                          digits.size(), limits_.max_sequence_length));
+    }
+    symbols.resize(digits.size());
+    for (size_t j = 0; j < digits.size(); ++j) {
+      const int d = digits[j] - '0';
+      if (d < 0 || d >= alphabet) {
+        return grpc::Status(
+            grpc::StatusCode::INVALID_ARGUMENT,
+            absl::StrFormat(
+                "sequences[%d]: symbol '%s' at position %d is "
+                "outside the alphabet 0..%d of %s",
+                i, absl::CHexEscape(digits.substr(j, 1)), j, alphabet - 1,
+                resolved->bdm != nullptr
+                    ? absl::StrCat("table ", resolved->bdm->table().name())
+                    : std::string("the LZ76 estimator")));
+      }
+      symbols[j] = static_cast<Symbol>(d);
+    }
+    v1::ComplexityResult* result = response->add_results();
+    if (request.include_blocks()) {
+      absl::StatusOr<double> value = resolved->bdm->Estimate(symbols, &terms);
+      if (!value.ok()) return ToGrpc(value.status());
+      result->set_value(*value);
+      for (const BdmTerm& t : terms) {
+        v1::BlockTerm* term = result->add_blocks();
+        term->set_block(t.block);
+        term->set_count(t.count);
+        term->set_ctm_bits(t.ctm_bits);
+      }
+    } else if (resolved->bdm != nullptr) {
+      result->set_value(resolved->bdm->EstimateUnchecked(symbols));
+    } else {
+      absl::StatusOr<double> value = resolved->estimator->Estimate(symbols);
+      if (!value.ok()) return ToGrpc(value.status());
+      result->set_value(*value);
+    }
+  }
+  *response->mutable_estimator() = std::move(resolved->effective);
+  return grpc::Status::OK;
+}
+
+grpc::Status PlannerService::EstimateComplexity(
+    grpc::ServerContext* context, const v1::EstimateComplexityRequest* request,
+    v1::EstimateComplexityResponse* response) {
+  RequestLog log(context, "EstimateComplexity");
+  log.Add("sequences", request->sequences_size());
+  if (!request->estimator().table().empty()) {
+    log.Add("table", request->estimator().table());
+  }
+  grpc::Status status = Estimate(*request, response);
+  if (!status.ok()) response->Clear();
+  return log.Finish(status);
+}
+
+grpc::Status PlannerService::ListTables(grpc::ServerContext* context,
+                                        const v1::ListTablesRequest* request,
+                                        v1::ListTablesResponse* response) {
+  RequestLog log(context, "ListTables");
+  for (const auto& table : tables_->List()) {
+    FillTableInfo(*table, response->add_tables());
+  }
+  log.Add("tables", response->tables_size());
+  return log.Finish(grpc::Status::OK);
+}
+
+grpc::Status PlannerService::GetServerInfo(
+    grpc::ServerContext* context, const v1::GetServerInfoRequest* request,
+    v1::GetServerInfoResponse* response) {
+  RequestLog log(context, "GetServerInfo");
+  response->set_version(KPLAN_VERSION);
+  for (const auto& table : tables_->List()) {
+    FillTableInfo(*table, response->add_tables());
+  }
+  v1::ServerLimits* limits = response->mutable_limits();
+  limits->set_max_batch_sequences(limits_.max_batch_sequences);
+  limits->set_max_sequence_length(limits_.max_sequence_length);
+  limits->set_max_message_bytes(limits_.max_message_bytes);
+  return log.Finish(grpc::Status::OK);
+}
+
+}  // namespace kplan::server

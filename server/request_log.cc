@@ -1,0 +1,58 @@
+#include "server/request_log.h"
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "spdlog/spdlog.h"
+
+namespace kplan::server {
+namespace {
+
+const char* CodeName(grpc::StatusCode code) {
+  static const char* const kNames[] = {"OK",
+                                       "CANCELLED",
+                                       "UNKNOWN",
+                                       "INVALID_ARGUMENT",
+                                       "DEADLINE_EXCEEDED",
+                                       "NOT_FOUND",
+                                       "ALREADY_EXISTS",
+                                       "PERMISSION_DENIED",
+                                       "RESOURCE_EXHAUSTED",
+                                       "FAILED_PRECONDITION",
+                                       "ABORTED",
+                                       "OUT_OF_RANGE",
+                                       "UNIMPLEMENTED",
+                                       "INTERNAL",
+                                       "UNAVAILABLE",
+                                       "DATA_LOSS",
+                                       "UNAUTHENTICATED"};
+  const int i = static_cast<int>(code);
+  return i >= 0 && i < 17 ? kNames[i] : "UNKNOWN";
+}
+
+}  // namespace
+
+RequestLog::RequestLog(const grpc::ServerContext* context, const char* method)
+    : method_(method), peer_(context->peer()), start_(absl::Now()) {}
+
+void RequestLog::Add(const char* key, int64_t value) {
+  absl::StrAppend(&fields_, " ", key, "=", value);
+}
+
+void RequestLog::Add(const char* key, const std::string& value) {
+  absl::StrAppend(&fields_, " ", key, "=", value);
+}
+
+grpc::Status RequestLog::Finish(const grpc::Status& status) {
+  const double ms = absl::ToDoubleMilliseconds(absl::Now() - start_);
+  if (status.ok()) {
+    spdlog::info("method={} peer={} code=OK latency_ms={:.3f}{}", method_,
+                 peer_, ms, fields_);
+  } else {
+    spdlog::warn("method={} peer={} code={} latency_ms={:.3f}{} error=\"{}\"",
+                 method_, peer_, CodeName(status.error_code()), ms, fields_,
+                 status.error_message());
+  }
+  return status;
+}
+
+}  // namespace kplan::server

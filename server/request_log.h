@@ -1,0 +1,37 @@
+// RequestLog: one structured log line per RPC, written when it finishes.
+//
+// Create one at the top of a handler; add fields as they become known; call
+// Finish() with the status the handler returns. One per request; not shared
+// across threads.
+#ifndef KPLAN_SERVER_REQUEST_LOG_H_
+#define KPLAN_SERVER_REQUEST_LOG_H_
+
+#include <string>
+
+#include "absl/time/clock.h"
+#include "absl/time/time.h"
+#include "grpcpp/grpcpp.h"
+
+namespace kplan::server {
+
+class RequestLog {
+ public:
+  RequestLog(const grpc::ServerContext* context, const char* method);
+
+  void Add(const char* key, int64_t value);
+  void Add(const char* key, const std::string& value);
+
+  // Logs "method=... peer=... code=... latency_ms=... <fields>" and returns
+  // `status` unchanged, so handlers can `return log.Finish(status);`.
+  grpc::Status Finish(const grpc::Status& status);
+
+ private:
+  const char* method_;
+  std::string peer_;
+  std::string fields_;
+  absl::Time start_;
+};
+
+}  // namespace kplan::server
+
+#endif  // KPLAN_SERVER_REQUEST_LOG_H_

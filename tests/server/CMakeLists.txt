@@ -1,0 +1,18 @@
+add_library(kplan_server_test_support STATIC ../support/server_process.cc)
+target_link_libraries(kplan_server_test_support PUBLIC kplan_test_support
+  absl::status absl::statusor absl::strings absl::time)
+
+kplan_add_test(server_test SOURCES
+  estimate_complexity_test.cc
+  server_lifecycle_test.cc
+  LIBS kplan_server_test_support kplan_proto)
+target_compile_definitions(server_test PRIVATE
+  KPLAN_SERVER_BINARY="$<TARGET_FILE:kplan-server>")
+add_dependencies(server_test kplan-server)
+
+kplan_add_test(cli_test SOURCES cli_test.cc
+  LIBS kplan_server_test_support kplan_proto)
+target_compile_definitions(cli_test PRIVATE
+  KPLAN_SERVER_BINARY="$<TARGET_FILE:kplan-server>"
+  KPLAN_CLI_BINARY="$<TARGET_FILE:kplan>")
+add_dependencies(cli_test kplan-server kplan)

@@ -1,0 +1,124 @@
+// The kplan CLI against a real kplan-server: output format, input order,
+// errors on stderr with a non-zero exit.
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "absl/strings/str_split.h"
+#include "core/complexity/bdm.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "test_server.h"
+
+namespace kplan {
+namespace {
+
+using ::testing::HasSubstr;
+
+struct Result {
+  int exit_code;
+  std::string out, err;
+};
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Runs the kplan binary with `args` (shell-quoted by the caller).
+Result RunCli(const std::string& args, const std::string& stdin_text = "") {
+  const std::string dir = ::testing::TempDir();
+  const std::string in = dir + "/cli.in", out = dir + "/cli.out",
+                    err = dir + "/cli.err";
+  std::ofstream(in) << stdin_text;
+  const std::string cmd = absl::StrCat(KPLAN_CLI_BINARY, " ", args, " <", in,
+                                       " >", out, " 2>", err);
+  const int status = std::system(cmd.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, Slurp(out), Slurp(err)};
+}
+
+class CliTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { server_ = new testing::TestServer(); }
+  static void TearDownTestSuite() { delete server_; }
+  void SetUp() override { ASSERT_TRUE(server_->ok()); }
+  std::string Server() { return "--server=" + server_->process().address(); }
+  static testing::TestServer* server_;
+};
+
+testing::TestServer* CliTest::server_ = nullptr;
+
+TEST_F(CliTest, ComplexityPrintsOneFullPrecisionValuePerLineInOrder) {
+  const std::vector<std::string> seqs = {"0123012301", "0000", "3210"};
+  Result r = RunCli(absl::StrCat(Server(),
+                                 " complexity --table=syn-b4 "
+                                 "--partition=recursive --block=4 ",
+                                 absl::StrJoin(seqs, " ")));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::vector<std::string> lines =
+      absl::StrSplit(r.out, '\n', absl::SkipEmpty());
+  ASSERT_EQ(lines.size(), 3u);
+  auto local =
+      BdmEstimator::Create(server_->b4(), {Partition::kRecursive, 4, 2, 1});
+  for (size_t i = 0; i < seqs.size(); ++i) {
+    double v;
+    ASSERT_TRUE(absl::SimpleAtod(lines[i], &v));
+    EXPECT_EQ(v, local->EstimateUnchecked(*ParseDigits(seqs[i], 4)))
+        << "17 significant digits round-trip a double exactly";
+  }
+}
+
+TEST_F(CliTest, ReadsSequencesFromInputFileOrStdin) {
+  Result a = RunCli(Server() + " complexity --table=syn-b2 --input=-",
+                    "# comment\n0101\n\n0011\n");
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  Result b = RunCli(Server() + " complexity --table=syn-b2 0101 0011");
+  EXPECT_EQ(a.out, b.out);
+  EXPECT_EQ(std::count(a.out.begin(), a.out.end(), '\n'), 2);
+}
+
+TEST_F(CliTest, ServerErrorsGoToStderrWithNonZeroExit) {
+  Result r = RunCli(Server() + " complexity --table=syn-b2 0102");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_TRUE(r.out.empty());
+  EXPECT_THAT(r.err, HasSubstr("INVALID_ARGUMENT"));
+  EXPECT_THAT(r.err, HasSubstr("sequences[0]: symbol '2' at position 3"));
+  Result block = RunCli(Server() + " complexity --table=syn-b2 --block=11 01");
+  EXPECT_EQ(block.exit_code, 1);
+  EXPECT_THAT(block.err, HasSubstr("estimator.block"));
+}
+
+TEST_F(CliTest, UsageErrorsExitTwo) {
+  EXPECT_EQ(RunCli(Server() + " complexity --table=syn-b2").exit_code, 2);
+  EXPECT_EQ(RunCli(Server() + " complexity --partition=diagonal 01").exit_code,
+            2);
+  EXPECT_EQ(RunCli(Server() + " frobnicate").exit_code, 2);
+  EXPECT_EQ(RunCli("").exit_code, 2);
+}
+
+TEST_F(CliTest, TablesAndHealth) {
+  Result tables = RunCli(Server() + " tables");
+  ASSERT_EQ(tables.exit_code, 0) << tables.err;
+  EXPECT_THAT(tables.out, HasSubstr("syn-b2"));
+  EXPECT_THAT(tables.out, HasSubstr("syn-b4"));
+  Result health = RunCli(Server() + " health");
+  EXPECT_EQ(health.exit_code, 0) << health.err;
+  EXPECT_EQ(health.out, "SERVING\n");
+}
+
+TEST(CliNoServerTest, UnreachableServerIsUnavailable) {
+  // Port 1 on loopback: nothing listens there.
+  Result r = RunCli("--server=127.0.0.1:1 --timeout_ms=2000 health");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.err, HasSubstr("UNAVAILABLE"));
+}
+
+}  // namespace
+}  // namespace kplan

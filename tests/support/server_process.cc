@@ -1,0 +1,109 @@
+#include "support/server_process.h"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "absl/status/status.h"
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/time/clock.h"
+
+namespace kplan::testing {
+
+absl::StatusOr<std::unique_ptr<ServerProcess>> ServerProcess::Start(
+    const std::string& binary, const std::vector<std::string>& flags,
+    absl::Duration startup_timeout) {
+  static int counter = 0;
+  auto server = std::unique_ptr<ServerProcess>(new ServerProcess());
+  server->log_path_ =
+      (std::filesystem::temp_directory_path() /
+       absl::StrCat("kplan-server-", ::getpid(), "-", counter++, ".log"))
+          .string();
+  int fds[2];
+  if (pipe2(fds, O_CLOEXEC) != 0) return absl::InternalError("pipe failed");
+  std::vector<std::string> args = {binary, "--host=127.0.0.1", "--port=0"};
+  args.insert(args.end(), flags.begin(), flags.end());
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+
+  const pid_t pid = fork();
+  if (pid < 0) return absl::InternalError("fork failed");
+  if (pid == 0) {
+    dup2(fds[1], STDOUT_FILENO);
+    const int log =
+        open(server->log_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (log >= 0) dup2(log, STDERR_FILENO);
+    execv(binary.c_str(), argv.data());
+    _exit(127);
+  }
+  close(fds[1]);
+  server->pid_ = pid;
+  server->stdout_fd_ = fds[0];
+
+  // Read stdout until the "listening on HOST:PORT" line or EOF.
+  std::string out;
+  const absl::Time deadline = absl::Now() + startup_timeout;
+  while (out.find('\n') == std::string::npos) {
+    pollfd p{fds[0], POLLIN, 0};
+    const int wait_ms =
+        static_cast<int>(absl::ToInt64Milliseconds(deadline - absl::Now()));
+    if (wait_ms <= 0 || poll(&p, 1, wait_ms) <= 0) {
+      return absl::DeadlineExceededError(absl::StrCat(
+          "kplan-server did not report its port; log:\n", server->Log()));
+    }
+    char buf[256];
+    const ssize_t n = read(fds[0], buf, sizeof(buf));
+    if (n <= 0) {
+      return absl::UnavailableError(
+          absl::StrCat("kplan-server exited at start; log:\n", server->Log()));
+    }
+    out.append(buf, n);
+  }
+  const size_t colon = out.rfind(':', out.find('\n'));
+  if (out.find("listening on") == std::string::npos ||
+      colon == std::string::npos ||
+      !absl::SimpleAtoi(out.substr(colon + 1, out.find('\n') - colon - 1),
+                        &server->port_)) {
+    return absl::InternalError(absl::StrCat("unexpected output: ", out));
+  }
+  server->address_ = absl::StrCat("127.0.0.1:", server->port_);
+  return server;
+}
+
+int ServerProcess::Stop(int signal) {
+  if (pid_ > 0 && exit_status_ < 0) {
+    kill(pid_, signal);
+    int status = 0;
+    while (waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+    }
+    exit_status_ =
+        WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  }
+  return exit_status_;
+}
+
+ServerProcess::~ServerProcess() {
+  Stop(SIGTERM);
+  if (stdout_fd_ >= 0) close(stdout_fd_);
+  std::error_code ec;
+  if (!log_path_.empty()) std::filesystem::remove(log_path_, ec);
+}
+
+std::string ServerProcess::Log() const {
+  std::ifstream in(log_path_);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace kplan::testing

@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# Installs the dependencies, builds kplan, starts kplan-server on a free
+# loopback port, runs a demo query through the kplan CLI, and stops the
+# server.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+./tools/build.sh
+
+server_flags=(--host=127.0.0.1 --port=0 --log_level=warn)
+table=""
+if compgen -G "data/ctm/*.kctm" >/dev/null; then
+  table="ctm-b4-d12"
+  [ -f data/ctm/ctm-b5-d12.kctm ] && table="ctm-b5-d12"
+elif [ -f ../shared/ctm/ctm-b4-d12.tsv ]; then
+  echo "demo: data/ctm/ has no tables yet; using the published tables in ../shared/ctm/"
+  server_flags+=(--ctm_dir=../shared/ctm)
+  table="ctm-b4-d12"
+else
+  echo "demo: no CTM tables found (neither data/ctm/*.kctm nor ../shared/ctm/);"
+  echo "demo: BDM needs a table, so this demo shows the LZ76 estimator only."
+fi
+
+# The server prints "kplan-server listening on HOST:PORT" once it serves.
+exec 3< <(exec ./build/bin/kplan-server "${server_flags[@]}")
+server_pid=$!
+trap 'kill -TERM "$server_pid" 2>/dev/null || true; wait "$server_pid" 2>/dev/null || true' EXIT
+read -r line <&3
+address=${line##* }
+echo "demo: kplan-server is listening on $address"
+
+kplan=(./build/bin/kplan --server="$address")
+"${kplan[@]}" health
+echo
+"${kplan[@]}" tables
+echo
+# Action sequences of the paper's 10x10 room (0 right, 1 down, 2 left, 3 up):
+# batches, alternation, and an irregular walk.
+sequences=(000000000111111111 010101010101010101 001011010110100111 013012302130120312)
+if [ -n "$table" ]; then
+  echo "BDM (recursive partition, block 12, min length 2) with table $table, in bits:"
+  values=$("${kplan[@]}" complexity --table="$table" --partition=recursive --block=12 --min_length=2 "${sequences[@]}")
+else
+  echo "LZ76 phrase counts:"
+  values=$("${kplan[@]}" complexity --estimator=lz76 "${sequences[@]}")
+fi
+paste <(printf '%s\n' "${sequences[@]}") <(printf '%s\n' "$values")
