@@ -5,5 +5,5 @@ add_executable(kplan
   complexity_command.cc
   health_command.cc
   tables_command.cc)
-target_link_libraries(kplan PRIVATE kplan_core kplan_proto
+target_link_libraries(kplan PRIVATE kplan_core kplan_proto absl::status
   absl::flags absl::flags_parse absl::flags_usage)

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "absl/flags/flag.h"
+#include "absl/status/status.h"
 
 ABSL_FLAG(std::string, server, "localhost:50051", "kplan-server address");
 ABSL_FLAG(int, timeout_ms, 30000, "Deadline of each RPC, in milliseconds");
@@ -11,29 +12,9 @@ ABSL_FLAG(int, timeout_ms, 30000, "Deadline of each RPC, in milliseconds");
 namespace kplan::client {
 namespace {
 
-const char* CodeName(grpc::StatusCode code) {
-  switch (code) {
-    case grpc::StatusCode::CANCELLED:
-      return "CANCELLED";
-    case grpc::StatusCode::INVALID_ARGUMENT:
-      return "INVALID_ARGUMENT";
-    case grpc::StatusCode::DEADLINE_EXCEEDED:
-      return "DEADLINE_EXCEEDED";
-    case grpc::StatusCode::NOT_FOUND:
-      return "NOT_FOUND";
-    case grpc::StatusCode::RESOURCE_EXHAUSTED:
-      return "RESOURCE_EXHAUSTED";
-    case grpc::StatusCode::FAILED_PRECONDITION:
-      return "FAILED_PRECONDITION";
-    case grpc::StatusCode::UNIMPLEMENTED:
-      return "UNIMPLEMENTED";
-    case grpc::StatusCode::INTERNAL:
-      return "INTERNAL";
-    case grpc::StatusCode::UNAVAILABLE:
-      return "UNAVAILABLE";
-    default:
-      return "ERROR";
-  }
+// gRPC and Abseil share the canonical code numbering.
+std::string CodeName(grpc::StatusCode code) {
+  return absl::StatusCodeToString(static_cast<absl::StatusCode>(code));
 }
 
 }  // namespace
@@ -50,7 +31,7 @@ void SetDeadline(grpc::ClientContext& context) {
 }
 
 int ReportError(const grpc::Status& status) {
-  std::fprintf(stderr, "kplan: %s: %s\n", CodeName(status.error_code()),
+  std::fprintf(stderr, "kplan: %s: %s\n", CodeName(status.error_code()).c_str(),
                status.error_message().c_str());
   return kExitFailure;
 }

@@ -1,0 +1,35 @@
+# kplan-server image: a Release build on debian:bookworm, run from
+# debian:bookworm-slim with only the runtime libraries, as a non-root user.
+#
+#   docker build -t kplan:latest .
+#   docker run -p 50051:50051 kplan:latest [--flag=value ...]
+#
+# Server flags come from arguments, or from FLAGS_<name> environment
+# variables (e.g. -e FLAGS_log_level=debug); arguments win.
+
+FROM debian:bookworm AS builder
+WORKDIR /src
+COPY tools/install-deps.sh tools/install-deps.sh
+RUN ./tools/install-deps.sh && rm -rf /var/lib/apt/lists/*
+COPY . .
+RUN cmake -S . -B /build -DCMAKE_BUILD_TYPE=Release \
+      -DKPLAN_BUILD_TESTS=OFF -DKPLAN_BUILD_BENCH=OFF \
+      -DKPLAN_CTM_DIR=/usr/share/kplan/ctm \
+ && cmake --build /build -j "$(nproc)" --target kplan-server kplan \
+ && strip /build/bin/kplan-server /build/bin/kplan
+
+FROM debian:bookworm-slim
+RUN apt-get update \
+ && apt-get install -y --no-install-recommends \
+      libgrpc++1.51 libgrpc29 libprotobuf32 libabsl20220623 libspdlog1.10 \
+      libfmt9 \
+ && rm -rf /var/lib/apt/lists/* \
+ && useradd --system --uid 10001 --no-create-home --shell /usr/sbin/nologin kplan
+COPY --from=builder /build/bin/kplan-server /build/bin/kplan /usr/local/bin/
+COPY data/ctm/ /usr/share/kplan/ctm/
+USER 10001
+ENV FLAGS_host=0.0.0.0 FLAGS_port=50051
+EXPOSE 50051
+HEALTHCHECK --interval=10s --timeout=5s --start-period=15s --retries=3 \
+  CMD kplan health --server=127.0.0.1:${FLAGS_port} --timeout_ms=3000 || exit 1
+ENTRYPOINT ["kplan-server", "--tryfromenv=host,port,ctm_dir,ctm_tables,max_batch_sequences,max_sequence_length,max_message_bytes,drain_seconds,log_level"]

@@ -1,0 +1,15 @@
+# Server flags, as the FLAGS_<name> environment variables kplan-server reads
+# (--tryfromenv in the image's entrypoint).
+apiVersion: v1
+kind: ConfigMap
+metadata:
+  name: kplan-flags
+data:
+  FLAGS_port: "50051"
+  FLAGS_log_level: "info"
+  # In-flight requests get this long after SIGTERM; keep it below
+  # terminationGracePeriodSeconds minus the preStop delay.
+  FLAGS_drain_seconds: "20"
+  FLAGS_max_batch_sequences: "10000"
+  FLAGS_max_sequence_length: "100000"
+  FLAGS_max_message_bytes: "16777216"

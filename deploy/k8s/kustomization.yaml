@@ -1,0 +1,18 @@
+# kplan on Kubernetes: kubectl apply -k deploy/k8s
+apiVersion: kustomize.config.k8s.io/v1beta1
+kind: Kustomization
+labels:
+  - pairs:
+      app.kubernetes.io/name: kplan
+    includeSelectors: true
+resources:
+  - configmap.yaml
+  - deployment.yaml
+  - service.yaml
+  - service-headless.yaml
+  - hpa.yaml
+  - pdb.yaml
+images:
+  - name: kplan
+    newName: kplan
+    newTag: latest

@@ -1,0 +1,130 @@
+#!/usr/bin/env python3
+"""Static checks of the deployment files: they parse, and the Dockerfile,
+compose, Envoy and Kubernetes agree on ports, image, user, flags and drain
+time. Usage: check_deploy.py REPO_ROOT"""
+
+import pathlib
+import re
+import sys
+import unittest
+
+import yaml
+
+ROOT = pathlib.Path(sys.argv.pop(1) if len(sys.argv) > 1 else ".").resolve()
+DEPLOY = ROOT / "deploy"
+
+
+def load_yaml(path):
+    with open(path) as f:
+        return list(yaml.safe_load_all(f))
+
+
+def k8s_docs():
+    docs = {}
+    kustomization = load_yaml(DEPLOY / "k8s" / "kustomization.yaml")[0]
+    for name in kustomization["resources"]:
+        for doc in load_yaml(DEPLOY / "k8s" / name):
+            docs[(doc["kind"], doc["metadata"]["name"])] = doc
+    return kustomization, docs
+
+
+def dockerfile():
+    text = (ROOT / "Dockerfile").read_text()
+    # The runtime stage is the last FROM.
+    return text, text[text.rindex("\nFROM "):]
+
+
+def server_flags():
+    source = (ROOT / "server" / "main.cc").read_text()
+    return set(re.findall(r"ABSL_FLAG\([^,]+,\s*(\w+),", source))
+
+
+class DeployFilesTest(unittest.TestCase):
+    def setUp(self):
+        self.kustomization, self.docs = k8s_docs()
+        self.deployment = self.docs[("Deployment", "kplan")]
+        self.pod = self.deployment["spec"]["template"]["spec"]
+        self.container = self.pod["containers"][0]
+        self.flags = self.docs[("ConfigMap", "kplan-flags")]["data"]
+        self.compose = load_yaml(DEPLOY / "compose.yaml")[0]
+        self.envoy = load_yaml(DEPLOY / "envoy" / "envoy.yaml")[0]
+        self.docker_all, self.docker = dockerfile()
+        self.port = int(re.search(r"^EXPOSE (\d+)", self.docker, re.M).group(1))
+
+    def test_every_yaml_file_parses(self):
+        for path in sorted(DEPLOY.rglob("*.yaml")):
+            with self.subTest(path=str(path.relative_to(ROOT))):
+                self.assertTrue(load_yaml(path))
+
+    def test_ports_agree(self):
+        env_port = re.search(r"FLAGS_port=(\d+)", self.docker).group(1)
+        self.assertEqual(int(env_port), self.port)
+        self.assertEqual(int(self.flags["FLAGS_port"]), self.port)
+        ports = {p["name"]: p["containerPort"] for p in self.container["ports"]}
+        self.assertEqual(ports["grpc"], self.port)
+        for probe in ("readinessProbe", "livenessProbe", "startupProbe"):
+            with self.subTest(probe=probe):
+                self.assertEqual(self.container[probe]["grpc"]["port"], self.port)
+        for name in ("kplan", "kplan-headless"):
+            service = self.docs[("Service", name)]["spec"]
+            self.assertEqual(service["ports"][0]["targetPort"], "grpc")
+            self.assertEqual(service["ports"][0]["port"], self.port)
+        kplan = self.compose["services"]["kplan"]
+        self.assertEqual(int(kplan["environment"]["FLAGS_port"]), self.port)
+        self.assertIn(str(self.port), kplan["expose"])
+        cluster = self.envoy["static_resources"]["clusters"][0]
+        address = cluster["load_assignment"]["endpoints"][0]["lb_endpoints"][0][
+            "endpoint"]["address"]["socket_address"]
+        self.assertEqual(address["port_value"], self.port)
+        self.assertEqual(address["address"], "kplan")  # the compose service
+        self.assertIn("grpc_health_check", cluster["health_checks"][0])
+
+    def test_images_agree(self):
+        image = self.kustomization["images"][0]
+        self.assertEqual(self.container["image"], image["name"])
+        self.assertEqual(self.compose["services"]["kplan"]["image"],
+                         f'{image["newName"]}:{image["newTag"]}')
+
+    def test_user_is_the_images_non_root_user(self):
+        uid = int(re.search(r"^USER (\d+)", self.docker, re.M).group(1))
+        self.assertNotEqual(uid, 0)
+        self.assertEqual(self.pod["securityContext"]["runAsUser"], uid)
+        self.assertTrue(self.pod["securityContext"]["runAsNonRoot"])
+
+    def test_grace_period_outlasts_prestop_and_drain(self):
+        prestop = self.container["lifecycle"]["preStop"]["exec"]["command"]
+        self.assertEqual(prestop[0], "sleep")
+        drain = float(self.flags["FLAGS_drain_seconds"])
+        self.assertGreater(self.pod["terminationGracePeriodSeconds"],
+                           float(prestop[1]) + drain)
+        compose = self.compose["services"]["kplan"]
+        grace = int(compose["stop_grace_period"].rstrip("s"))
+        self.assertGreater(grace, float(compose["environment"]["FLAGS_drain_seconds"]))
+
+    def test_flags_from_environment_exist_and_are_read(self):
+        entrypoint = re.search(r"--tryfromenv=([\w,]+)", self.docker).group(1)
+        read_from_env = set(entrypoint.split(","))
+        self.assertLessEqual(read_from_env, server_flags())
+        used = set(self.flags) | set(self.compose["services"]["kplan"]["environment"])
+        for key in used:
+            with self.subTest(key=key):
+                self.assertTrue(key.startswith("FLAGS_"))
+                self.assertIn(key[len("FLAGS_"):], read_from_env)
+
+    def test_selectors_and_targets_match(self):
+        labels = self.deployment["spec"]["template"]["metadata"]["labels"]
+        for kind, name in (("Service", "kplan"), ("Service", "kplan-headless")):
+            selector = self.docs[(kind, name)]["spec"]["selector"]
+            self.assertLessEqual(selector.items(), labels.items())
+        pdb = self.docs[("PodDisruptionBudget", "kplan")]["spec"]["selector"]
+        self.assertLessEqual(pdb["matchLabels"].items(), labels.items())
+        hpa = self.docs[("HorizontalPodAutoscaler", "kplan")]["spec"]
+        self.assertEqual(hpa["scaleTargetRef"]["name"], "kplan")
+        self.assertEqual(self.docs[("Service", "kplan-headless")]["spec"]["clusterIP"], "None")
+
+    def test_healthcheck_uses_kplan_health(self):
+        self.assertRegex(self.docker, r"HEALTHCHECK .*\n?.*kplan health")
+
+
+if __name__ == "__main__":
+    unittest.main(verbosity=2)
