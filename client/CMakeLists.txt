@@ -4,6 +4,9 @@ add_executable(kplan
   channel.cc
   complexity_command.cc
   health_command.cc
+  planning_commands.cc
+  render.cc
+  request_flags.cc
   tables_command.cc)
-target_link_libraries(kplan PRIVATE kplan_core kplan_proto absl::status
+target_link_libraries(kplan PRIVATE kplan_core kplan_proto absl::status absl::statusor
   absl::flags absl::flags_parse absl::flags_usage)

@@ -11,6 +11,10 @@ namespace kplan::client {
 int RunComplexity(const std::vector<std::string>& args);
 int RunTables(const std::vector<std::string>& args);
 int RunHealth(const std::vector<std::string>& args);
+int RunSolve(const std::vector<std::string>& args);
+int RunCops(const std::vector<std::string>& args);
+int RunPlan(const std::vector<std::string>& args);
+int RunScap(const std::vector<std::string>& args);
 
 }  // namespace kplan::client
 

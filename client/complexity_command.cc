@@ -12,15 +12,9 @@
 #include "absl/strings/str_format.h"
 #include "client/channel.h"
 #include "client/commands.h"
+#include "client/request_flags.h"
 #include "kplan/v1/planner.grpc.pb.h"
 
-ABSL_FLAG(std::string, table, "", "CTM table name (see kplan tables)");
-ABSL_FLAG(std::string, partition, "recursive",
-          "ignore, recursive or correlated");
-ABSL_FLAG(int, block, -1, "Block length (default: 12 or the table's max)");
-ABSL_FLAG(int, min_length, -1, "recursive: shortest tail kept (default 2)");
-ABSL_FLAG(int, shift, -1, "correlated: distance between blocks (default 1)");
-ABSL_FLAG(std::string, estimator, "bdm", "bdm or lz76");
 ABSL_FLAG(std::string, input, "",
           "File with one sequence per line ('-' for stdin); instead of SEQ...");
 ABSL_FLAG(bool, blocks, false,
@@ -53,37 +47,9 @@ bool ReadSequences(const std::string& path, std::vector<std::string>* out,
 
 int RunComplexity(const std::vector<std::string>& args) {
   v1::EstimateComplexityRequest request;
-  v1::Estimator* estimator = request.mutable_estimator();
-  const std::string kind = absl::GetFlag(FLAGS_estimator);
-  if (kind == "bdm") {
-    estimator->set_kind(v1::ESTIMATOR_KIND_BDM);
-  } else if (kind == "lz76") {
-    estimator->set_kind(v1::ESTIMATOR_KIND_LZ76);
-  } else {
-    return UsageError("--estimator must be bdm or lz76, got " + kind);
-  }
-  estimator->set_table(absl::GetFlag(FLAGS_table));
-  const std::string partition = absl::GetFlag(FLAGS_partition);
-  if (partition == "ignore") {
-    estimator->set_partition(v1::PARTITION_IGNORE);
-  } else if (partition == "recursive") {
-    estimator->set_partition(v1::PARTITION_RECURSIVE);
-  } else if (partition == "correlated") {
-    estimator->set_partition(v1::PARTITION_CORRELATED);
-  } else {
-    return UsageError(
-        "--partition must be ignore, recursive or correlated, got " +
-        partition);
-  }
-  // -1 means "unset": the server applies its documented default.
-  if (absl::GetFlag(FLAGS_block) != -1) {
-    estimator->set_block(absl::GetFlag(FLAGS_block));
-  }
-  if (absl::GetFlag(FLAGS_min_length) != -1) {
-    estimator->set_min_length(absl::GetFlag(FLAGS_min_length));
-  }
-  if (absl::GetFlag(FLAGS_shift) != -1) {
-    estimator->set_shift(absl::GetFlag(FLAGS_shift));
+  if (absl::Status s = ApplyEstimatorFlags(request.mutable_estimator());
+      !s.ok()) {
+    return UsageError(std::string(s.message()));
   }
   request.set_include_blocks(absl::GetFlag(FLAGS_blocks));
 

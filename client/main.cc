@@ -3,6 +3,7 @@
 //   kplan complexity [--table NAME] [--partition P] [--block N] ... SEQ...
 //   kplan tables
 //   kplan health
+//   kplan cops --preset eval1 --grid 10 --table ctm-b5-d12 [--mode exact]
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -22,6 +23,15 @@ constexpr char kUsage[] =
     "              (SEQ... or --input FILE; one value per line, in order)\n"
     "  tables      list the server's CTM tables\n"
     "  health      check the server's health (exit 0 iff SERVING)\n"
+    "  solve       optimal value and number of optimal sequences (DP)\n"
+    "  cops        stream low-complexity optimal sequences (COPS)\n"
+    "  plan        stream sequences by reward - beta * complexity\n"
+    "  scap        stage-wise complexity-limited plans and values (SCAP)\n"
+    "\n"
+    "Automata: --spec FILE.json (the request in protobuf JSON), or grid\n"
+    "shortcuts --preset eval1|eval2-corner|eval2-center, --grid N,\n"
+    "--goal corner|center|X,Y, --actions 4|5|8|9, --horizon T.\n"
+    "Output: --format text|jsonl, --svg FILE.\n"
     "\n"
     "Common flags: --server HOST:PORT (default localhost:50051), "
     "--timeout_ms N.\nRun with --helpfull for every flag.";
@@ -40,6 +50,10 @@ int main(int argc, char** argv) {
   if (command == "complexity") return kplan::client::RunComplexity(args);
   if (command == "tables") return kplan::client::RunTables(args);
   if (command == "health") return kplan::client::RunHealth(args);
+  if (command == "solve") return kplan::client::RunSolve(args);
+  if (command == "cops") return kplan::client::RunCops(args);
+  if (command == "plan") return kplan::client::RunPlan(args);
+  if (command == "scap") return kplan::client::RunScap(args);
   return kplan::client::UsageError("unknown subcommand \"" + command +
                                    "\"; run kplan --help");
 }

@@ -1,6 +1,8 @@
 # kplan_proto: C++ messages and gRPC stubs generated from proto/.
 set(KPLAN_PROTOS
+  kplan/v1/automaton.proto
   kplan/v1/complexity.proto
+  kplan/v1/planning.proto
   kplan/v1/planner.proto
   grpc/health/v1/health.proto)
 

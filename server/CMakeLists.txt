@@ -1,8 +1,12 @@
 # kplan_service: maps kplan.v1 messages to core/ calls; owns limits and logs.
 add_library(kplan_service STATIC
+  automaton_mapping.cc
   estimator_mapping.cc
   planner_service.cc
+  planning_handlers.cc
   request_log.cc
+  scap_handler.cc
+  search_mapping.cc
   table_info.cc)
 target_link_libraries(kplan_service PUBLIC kplan_core kplan_proto spdlog::spdlog)
 target_compile_definitions(kplan_service PRIVATE KPLAN_VERSION="${PROJECT_VERSION}")

@@ -106,6 +106,7 @@ absl::StatusOr<ResolvedEstimator> ResolveEstimator(const v1::Estimator& proto,
   auto owned = std::make_unique<BdmEstimator>(*std::move(bdm));
   out.bdm = owned.get();
   out.estimator = std::move(owned);
+  out.table = table;
   v1::Estimator& e = out.effective;
   e.set_kind(v1::ESTIMATOR_KIND_BDM);
   e.set_table(table->name());

@@ -18,8 +18,10 @@ namespace kplan::server {
 
 struct ResolvedEstimator {
   std::unique_ptr<ComplexityEstimator> estimator;
-  // Set for BDM: the same estimator, with its decomposition API.
+  // Set for BDM: the same estimator, with its decomposition API, and its
+  // table.
   const BdmEstimator* bdm = nullptr;
+  std::shared_ptr<const CtmTable> table;
   // The request's estimator with every default filled in.
   v1::Estimator effective;
 };

@@ -37,6 +37,21 @@ ABSL_FLAG(int, max_batch_sequences, 10000,
           "Most sequences in one EstimateComplexity request");
 ABSL_FLAG(int, max_sequence_length, 100000, "Longest sequence, in symbols");
 ABSL_FLAG(int, max_message_bytes, 16 << 20, "Largest request message");
+ABSL_FLAG(int64_t, max_automaton_size, int64_t{1} << 26,
+          "Largest |S| * |A| * (T + 1) of a request's automaton");
+ABSL_FLAG(int64_t, max_results, 100000, "Cap on sequences per search");
+ABSL_FLAG(int64_t, max_nodes, int64_t{1} << 30,
+          "Cap on node expansions per search");
+ABSL_FLAG(int64_t, max_memory_bytes, int64_t{4} << 30,
+          "Cap on search memory per request, in bytes");
+ABSL_FLAG(int, max_concurrent_searches, 8,
+          "Searches (Cops, Plan, Scap) running at once; more are refused "
+          "with RESOURCE_EXHAUSTED");
+ABSL_FLAG(int64_t, dp_cache_bytes, int64_t{256} << 20,
+          "Bytes of dynamic-programming results kept between requests");
+ABSL_FLAG(int64_t, complexity_cache_bytes, int64_t{512} << 20,
+          "Bytes of stage classes, admissible sets and bounds kept between "
+          "requests");
 ABSL_FLAG(double, drain_seconds, 5.0,
           "On SIGTERM, time in-flight requests get to finish");
 ABSL_FLAG(std::string, log_level, "info",
@@ -82,7 +97,16 @@ int Run() {
   limits.max_batch_sequences = absl::GetFlag(FLAGS_max_batch_sequences);
   limits.max_sequence_length = absl::GetFlag(FLAGS_max_sequence_length);
   limits.max_message_bytes = absl::GetFlag(FLAGS_max_message_bytes);
-  kplan::server::PlannerService service(&tables, limits);
+  limits.max_automaton_size = absl::GetFlag(FLAGS_max_automaton_size);
+  limits.max_results = absl::GetFlag(FLAGS_max_results);
+  limits.max_nodes = absl::GetFlag(FLAGS_max_nodes);
+  limits.max_memory_bytes = absl::GetFlag(FLAGS_max_memory_bytes);
+  limits.max_concurrent_searches = absl::GetFlag(FLAGS_max_concurrent_searches);
+  kplan::server::CacheSizes caches;
+  caches.dp_bytes = static_cast<size_t>(absl::GetFlag(FLAGS_dp_cache_bytes));
+  caches.complexity_bytes =
+      static_cast<size_t>(absl::GetFlag(FLAGS_complexity_cache_bytes));
+  kplan::server::PlannerService service(&tables, limits, caches);
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();

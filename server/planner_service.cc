@@ -8,6 +8,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "server/estimator_mapping.h"
+#include "server/planning_handlers.h"
 #include "server/request_log.h"
 #include "server/table_info.h"
 
@@ -19,8 +20,9 @@ grpc::Status ToGrpc(const absl::Status& status) {
                       std::string(status.message()));
 }
 
-PlannerService::PlannerService(const CtmTableSet* tables, ServerLimits limits)
-    : tables_(tables), limits_(limits) {}
+PlannerService::PlannerService(const CtmTableSet* tables, ServerLimits limits,
+                               CacheSizes caches)
+    : state_(tables, limits, caches) {}
 
 grpc::Status PlannerService::Estimate(
     const v1::EstimateComplexityRequest& request,
@@ -30,14 +32,14 @@ grpc::Status PlannerService::Estimate(
     return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
                         "sequences must not be empty");
   }
-  if (n > limits_.max_batch_sequences) {
+  if (n > state_.limits.max_batch_sequences) {
     return grpc::Status(
         grpc::StatusCode::INVALID_ARGUMENT,
         absl::StrFormat("sequences has %d entries; the limit is %d per request",
-                        n, limits_.max_batch_sequences));
+                        n, state_.limits.max_batch_sequences));
   }
   absl::StatusOr<ResolvedEstimator> resolved =
-      ResolveEstimator(request.estimator(), *tables_);
+      ResolveEstimator(request.estimator(), *state_.tables);
   if (!resolved.ok()) return ToGrpc(resolved.status());
   if (request.include_blocks() && resolved->bdm == nullptr) {
     return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
@@ -52,11 +54,12 @@ grpc::Status PlannerService::Estimate(
       return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
                           absl::StrFormat("sequences[%d] is empty", i));
     }
-    if (digits.size() > static_cast<size_t>(limits_.max_sequence_length)) {
+    if (digits.size() >
+        static_cast<size_t>(state_.limits.max_sequence_length)) {
       return grpc::Status(
           grpc::StatusCode::INVALID_ARGUMENT,
           absl::StrFormat("sequences[%d] has %d symbols; the limit is %d", i,
-                          digits.size(), limits_.max_sequence_length));
+                          digits.size(), state_.limits.max_sequence_length));
     }
     symbols.resize(digits.size());
     for (size_t j = 0; j < digits.size(); ++j) {
@@ -114,7 +117,7 @@ grpc::Status PlannerService::ListTables(grpc::ServerContext* context,
                                         const v1::ListTablesRequest* request,
                                         v1::ListTablesResponse* response) {
   RequestLog log(context, "ListTables");
-  for (const auto& table : tables_->List()) {
+  for (const auto& table : state_.tables->List()) {
     FillTableInfo(*table, response->add_tables());
   }
   log.Add("tables", response->tables_size());
@@ -126,14 +129,50 @@ grpc::Status PlannerService::GetServerInfo(
     v1::GetServerInfoResponse* response) {
   RequestLog log(context, "GetServerInfo");
   response->set_version(KPLAN_VERSION);
-  for (const auto& table : tables_->List()) {
+  for (const auto& table : state_.tables->List()) {
     FillTableInfo(*table, response->add_tables());
   }
+  const ServerLimits& l = state_.limits;
   v1::ServerLimits* limits = response->mutable_limits();
-  limits->set_max_batch_sequences(limits_.max_batch_sequences);
-  limits->set_max_sequence_length(limits_.max_sequence_length);
-  limits->set_max_message_bytes(limits_.max_message_bytes);
+  limits->set_max_batch_sequences(l.max_batch_sequences);
+  limits->set_max_sequence_length(l.max_sequence_length);
+  limits->set_max_message_bytes(l.max_message_bytes);
+  limits->set_max_automaton_size(l.max_automaton_size);
+  limits->set_max_results(l.max_results);
+  limits->set_max_nodes(l.max_nodes);
+  limits->set_max_memory_bytes(l.max_memory_bytes);
+  limits->set_max_concurrent_searches(l.max_concurrent_searches);
   return log.Finish(grpc::Status::OK);
+}
+
+grpc::Status PlannerService::SolveOptimal(
+    grpc::ServerContext* context, const v1::SolveOptimalRequest* request,
+    v1::SolveOptimalResponse* response) {
+  RequestLog log(context, "SolveOptimal");
+  grpc::Status status = HandleSolveOptimal(state_, *request, response, log);
+  if (!status.ok()) response->Clear();
+  return log.Finish(status);
+}
+
+grpc::Status PlannerService::Cops(
+    grpc::ServerContext* context, const v1::CopsRequest* request,
+    grpc::ServerWriter<v1::CopsResponse>* writer) {
+  RequestLog log(context, "Cops");
+  return log.Finish(HandleCops(state_, context, *request, writer, log));
+}
+
+grpc::Status PlannerService::Scap(
+    grpc::ServerContext* context, const v1::ScapRequest* request,
+    grpc::ServerWriter<v1::ScapResponse>* writer) {
+  RequestLog log(context, "Scap");
+  return log.Finish(HandleScap(state_, context, *request, writer, log));
+}
+
+grpc::Status PlannerService::Plan(
+    grpc::ServerContext* context, const v1::PlanRequest* request,
+    grpc::ServerWriter<v1::PlanResponse>* writer) {
+  RequestLog log(context, "Plan");
+  return log.Finish(HandlePlan(state_, context, *request, writer, log));
 }
 
 }  // namespace kplan::server

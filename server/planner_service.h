@@ -2,9 +2,10 @@
 //
 // A thin layer in the manner of gRPC's route_guide: each handler checks the
 // request against the server's limits, converts messages to core/ types,
-// calls core/, and converts the result back. It holds only read-only state
-// (the CTM tables and the limits), so handlers run concurrently on gRPC's
-// threads without locks.
+// calls core/, and converts the result back; streaming handlers loop "while
+// there is a result and the client has not cancelled". Shared state (tables,
+// limits, caches, search slots) lives in a ServerState whose members are
+// immutable or thread-safe, so handlers run concurrently on gRPC's threads.
 #ifndef KPLAN_SERVER_PLANNER_SERVICE_H_
 #define KPLAN_SERVER_PLANNER_SERVICE_H_
 
@@ -13,13 +14,15 @@
 #include "core/complexity/ctm_table_set.h"
 #include "kplan/v1/planner.grpc.pb.h"
 #include "server/server_limits.h"
+#include "server/server_state.h"
 
 namespace kplan::server {
 
 class PlannerService final : public v1::Planner::Service {
  public:
   // `tables` must outlive the service and not change while it runs.
-  PlannerService(const CtmTableSet* tables, ServerLimits limits);
+  PlannerService(const CtmTableSet* tables, ServerLimits limits,
+                 CacheSizes caches = {});
 
   grpc::Status EstimateComplexity(
       grpc::ServerContext* context,
@@ -31,13 +34,26 @@ class PlannerService final : public v1::Planner::Service {
   grpc::Status GetServerInfo(grpc::ServerContext* context,
                              const v1::GetServerInfoRequest* request,
                              v1::GetServerInfoResponse* response) override;
+  grpc::Status SolveOptimal(grpc::ServerContext* context,
+                            const v1::SolveOptimalRequest* request,
+                            v1::SolveOptimalResponse* response) override;
+  grpc::Status Cops(grpc::ServerContext* context,
+                    const v1::CopsRequest* request,
+                    grpc::ServerWriter<v1::CopsResponse>* writer) override;
+  grpc::Status Scap(grpc::ServerContext* context,
+                    const v1::ScapRequest* request,
+                    grpc::ServerWriter<v1::ScapResponse>* writer) override;
+  grpc::Status Plan(grpc::ServerContext* context,
+                    const v1::PlanRequest* request,
+                    grpc::ServerWriter<v1::PlanResponse>* writer) override;
+
+  const ServerState& state() const { return state_; }
 
  private:
   grpc::Status Estimate(const v1::EstimateComplexityRequest& request,
                         v1::EstimateComplexityResponse* response) const;
 
-  const CtmTableSet* tables_;
-  const ServerLimits limits_;
+  ServerState state_;
 };
 
 // absl::Status -> grpc::Status, keeping the code and message.

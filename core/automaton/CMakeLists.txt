@@ -1,3 +1,1 @@
-target_sources(kplan_core PRIVATE
-  automaton.cc
-  grid_world.cc)
+target_sources(kplan_core PRIVATE automaton.cc grid_world.cc)

@@ -10,9 +10,8 @@ namespace kplan {
 
 absl::StatusOr<Automaton> Automaton::Create(AutomatonSpec spec) {
   if (spec.num_states < 1 || spec.num_states > kMaxStates) {
-    return absl::InvalidArgumentError(
-        absl::StrFormat("num_states must be in 1..%d, got %d", kMaxStates,
-                        spec.num_states));
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "num_states must be in 1..%d, got %d", kMaxStates, spec.num_states));
   }
   const int64_t num_actions = static_cast<int64_t>(spec.action_names.size());
   if (num_actions < 1 || num_actions > kMaxActions) {
@@ -55,9 +54,9 @@ absl::StatusOr<Automaton> Automaton::Create(AutomatonSpec spec) {
         "next must have 1 or horizon + 1 = %d layers, got %d", steps, layers));
   }
   if (static_cast<int64_t>(spec.reward.size()) != layers) {
-    return absl::InvalidArgumentError(absl::StrFormat(
-        "reward must have as many layers as next (%d), got %d", layers,
-        spec.reward.size()));
+    return absl::InvalidArgumentError(
+        absl::StrFormat("reward must have as many layers as next (%d), got %d",
+                        layers, spec.reward.size()));
   }
   Automaton m;
   m.num_states_ = spec.num_states;
@@ -70,8 +69,8 @@ absl::StatusOr<Automaton> Automaton::Create(AutomatonSpec spec) {
     const std::vector<double>& reward = spec.reward[t];
     if (static_cast<int64_t>(next.size()) != row) {
       return absl::InvalidArgumentError(absl::StrFormat(
-          "next[%d] must have num_states * num_actions = %d entries, got %d",
-          t, row, next.size()));
+          "next[%d] must have num_states * num_actions = %d entries, got %d", t,
+          row, next.size()));
     }
     if (static_cast<int64_t>(reward.size()) != row) {
       return absl::InvalidArgumentError(absl::StrFormat(
@@ -82,14 +81,13 @@ absl::StatusOr<Automaton> Automaton::Create(AutomatonSpec spec) {
     for (int64_t i = 0; i < row; ++i) {
       if (next[i] < 0 || next[i] >= spec.num_states) {
         return absl::InvalidArgumentError(absl::StrFormat(
-            "next[%d][%d] (state %d, action %d) must be in 0..%d, got %d", t,
-            i, i / num_actions, i % num_actions, spec.num_states - 1,
-            next[i]));
+            "next[%d][%d] (state %d, action %d) must be in 0..%d, got %d", t, i,
+            i / num_actions, i % num_actions, spec.num_states - 1, next[i]));
       }
       if (!std::isfinite(reward[i])) {
         return absl::InvalidArgumentError(absl::StrFormat(
-            "reward[%d][%d] (state %d, action %d) must be finite, got %f", t,
-            i, i / num_actions, i % num_actions, reward[i]));
+            "reward[%d][%d] (state %d, action %d) must be finite, got %f", t, i,
+            i / num_actions, i % num_actions, reward[i]));
       }
       m.next_[t][i] = static_cast<StateId>(next[i]);
     }

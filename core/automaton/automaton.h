@@ -55,9 +55,7 @@ class Automaton {
   // Number of steps T + 1.
   int steps() const { return horizon_ + 1; }
   StateId start_state() const { return start_state_; }
-  const std::vector<std::string>& action_names() const {
-    return action_names_;
-  }
+  const std::vector<std::string>& action_names() const { return action_names_; }
   bool stationary() const { return next_.size() == 1; }
 
   // REQUIRES: 0 <= t <= horizon(), s < num_states(), a < num_actions().

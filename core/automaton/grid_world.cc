@@ -42,9 +42,9 @@ std::vector<Move> MovesOf(GridActions actions) {
 
 absl::Status CheckCell(const GridSpec& spec, Cell c, const std::string& field) {
   if (c.x < 1 || c.x > spec.width || c.y < 1 || c.y > spec.height) {
-    return absl::InvalidArgumentError(absl::StrFormat(
-        "%s must lie in the %dx%d room (1-based), got (%d,%d)", field,
-        spec.width, spec.height, c.x, c.y));
+    return absl::InvalidArgumentError(
+        absl::StrFormat("%s must lie in the %dx%d room (1-based), got (%d,%d)",
+                        field, spec.width, spec.height, c.x, c.y));
   }
   return absl::OkStatus();
 }
@@ -97,9 +97,9 @@ absl::StatusOr<Automaton> MakeGridWorld(const GridSpec& spec) {
         absl::StrFormat("height must be >= 1, got %d", spec.height));
   }
   if (int64_t{spec.width} * spec.height > Automaton::kMaxStates) {
-    return absl::InvalidArgumentError(absl::StrFormat(
-        "width * height must be <= %d, got %d * %d", Automaton::kMaxStates,
-        spec.width, spec.height));
+    return absl::InvalidArgumentError(
+        absl::StrFormat("width * height must be <= %d, got %d * %d",
+                        Automaton::kMaxStates, spec.width, spec.height));
   }
   const int cells = spec.width * spec.height;
   std::vector<bool> blocked(cells, false);

@@ -19,10 +19,10 @@
 #define KPLAN_CORE_AUTOMATON_GRID_WORLD_H_
 
 #include <string>
-#include "absl/strings/string_view.h"
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
 #include "core/automaton/automaton.h"
 
 namespace kplan {

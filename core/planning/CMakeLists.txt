@@ -1,5 +1,10 @@
 target_sources(kplan_core PRIVATE
+  admissible_set.cc
   brute_force.cc
+  completion_bound.cc
   dynamic_programming.cc
+  node_arena.cc
   plan_search.cc
-  search_types.cc)
+  scap.cc
+  search_types.cc
+  stage_classes.cc)

@@ -51,8 +51,8 @@ absl::StatusOr<DpSolution> DpSolution::Solve(const Automaton& automaton,
   return dp;
 }
 
-uint64_t CountOptimalSequences(const Automaton& automaton,
-                               const DpSolution& dp, StateId start) {
+uint64_t CountOptimalSequences(const Automaton& automaton, const DpSolution& dp,
+                               StateId start) {
   const size_t n = static_cast<size_t>(automaton.num_states());
   const int m = automaton.num_actions();
   std::vector<uint64_t> count(n, 1), next_count(n);

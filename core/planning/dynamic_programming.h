@@ -72,8 +72,8 @@ class DpSolution {
 
 // Number of optimal action sequences (a_0..a_T, all in Pi) from `start`,
 // saturating at UINT64_MAX. REQUIRES: dp was solved for automaton.
-uint64_t CountOptimalSequences(const Automaton& automaton,
-                               const DpSolution& dp, StateId start);
+uint64_t CountOptimalSequences(const Automaton& automaton, const DpSolution& dp,
+                               StateId start);
 
 }  // namespace kplan
 

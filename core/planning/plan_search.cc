@@ -27,22 +27,6 @@ absl::Status CheckBudget(const SearchBudget& budget) {
   return absl::OkStatus();
 }
 
-// Grows `v` so that `extra` more elements fit, doubling but staying within
-// `room` more bytes. False if that is impossible.
-template <typename T>
-bool GrowWithin(std::vector<T>& v, size_t extra, int64_t room) {
-  const size_t need = v.size() + extra;
-  if (need <= v.capacity()) return true;
-  size_t target = std::max<size_t>({need, 2 * v.capacity(), 1024});
-  if (room >= 0) {
-    const size_t fit = v.capacity() + static_cast<size_t>(room) / sizeof(T);
-    target = std::min(target, fit);
-    if (target < need) return false;
-  }
-  v.reserve(target);
-  return true;
-}
-
 }  // namespace
 
 std::string_view SearchModeName(SearchMode mode) {
@@ -60,7 +44,7 @@ std::string_view SearchModeName(SearchMode mode) {
 absl::StatusOr<std::unique_ptr<PlanSearch>> PlanSearch::Create(
     std::shared_ptr<const Automaton> automaton,
     std::shared_ptr<const CtmTable> table, SearchOptions options,
-    std::shared_ptr<const DpSolution> dp) {
+    SearchCaches caches) {
   if (automaton == nullptr) {
     return absl::InvalidArgumentError("automaton must not be null");
   }
@@ -79,17 +63,18 @@ absl::StatusOr<std::unique_ptr<PlanSearch>> PlanSearch::Create(
   if (absl::Status s = CheckBudget(options.budget); !s.ok()) return s;
   if (options.mode == SearchMode::kPsi &&
       !(std::isfinite(options.beta) && options.beta >= 0)) {
-    return absl::InvalidArgumentError(absl::StrFormat(
-        "beta must be finite and >= 0, got %g", options.beta));
+    return absl::InvalidArgumentError(
+        absl::StrFormat("beta must be finite and >= 0, got %g", options.beta));
   }
-  const int64_t start = options.start_state < 0 ? automaton->start_state()
-                                                : options.start_state;
+  const int64_t start =
+      options.start_state < 0 ? automaton->start_state() : options.start_state;
   if (absl::Status s = automaton->CheckStart(start, "start_state"); !s.ok()) {
     return s;
   }
+  std::shared_ptr<const DpSolution>& dp = caches.dp;
   if (dp == nullptr) {
-    absl::StatusOr<DpSolution> solved = DpSolution::Solve(*automaton,
-                                                          options.dp);
+    absl::StatusOr<DpSolution> solved =
+        DpSolution::Solve(*automaton, options.dp);
     if (!solved.ok()) return solved.status();
     dp = std::make_shared<const DpSolution>(*std::move(solved));
   } else if (dp->horizon() != automaton->horizon() ||
@@ -98,49 +83,60 @@ absl::StatusOr<std::unique_ptr<PlanSearch>> PlanSearch::Create(
     return absl::InvalidArgumentError(absl::StrFormat(
         "dp must be solved for this automaton (T=%d, |S|=%d, |A|=%d), got "
         "T=%d, |S|=%d, |A|=%d",
-        automaton->horizon(), automaton->num_states(),
-        automaton->num_actions(), dp->horizon(), dp->num_states(),
-        dp->num_actions()));
+        automaton->horizon(), automaton->num_states(), automaton->num_actions(),
+        dp->horizon(), dp->num_states(), dp->num_actions()));
+  }
+  const uint32_t steps = static_cast<uint32_t>(automaton->steps());
+  if (options.mode != SearchMode::kCopsPaper) {
+    if (caches.bound == nullptr) {
+      absl::StatusOr<CompletionBound> bound =
+          CompletionBound::Create(table, options.bdm, steps);
+      if (!bound.ok()) return bound.status();
+      caches.bound = std::make_shared<const CompletionBound>(*std::move(bound));
+    } else if (caches.bound->final_length() != steps) {
+      return absl::InvalidArgumentError(absl::StrFormat(
+          "bound must be built for final length horizon + 1 = %d, got %d",
+          steps, caches.bound->final_length()));
+    }
   }
   absl::StatusOr<IncrementalBdm> bdm =
       IncrementalBdm::Create(std::move(table), options.bdm);
   if (!bdm.ok()) return bdm.status();
   return std::unique_ptr<PlanSearch>(
-      new PlanSearch(std::move(automaton), std::move(dp), *std::move(bdm),
+      new PlanSearch(std::move(automaton), std::move(caches), *std::move(bdm),
                      std::move(options), static_cast<StateId>(start)));
 }
 
 PlanSearch::PlanSearch(std::shared_ptr<const Automaton> automaton,
-                       std::shared_ptr<const DpSolution> dp,
-                       IncrementalBdm bdm, SearchOptions options,
-                       StateId start)
+                       SearchCaches caches, IncrementalBdm bdm,
+                       SearchOptions options, StateId start)
     : automaton_(std::move(automaton)),
-      dp_(std::move(dp)),
+      dp_(std::move(caches.dp)),
+      bound_(std::move(caches.bound)),
       bdm_(std::move(bdm)),
       options_(std::move(options)),
       start_(start),
       steps_(static_cast<uint32_t>(automaton_->steps())),
-      all_actions_((uint64_t{1} << automaton_->num_actions()) - 1),
+      all_actions_(automaton_->num_actions() >= 64
+                       ? ~uint64_t{0}
+                       : (uint64_t{1} << automaton_->num_actions()) - 1),
       beta_(options_.mode == SearchMode::kPsi ? options_.beta : 0.0),
+      nodes_(options_.mode == SearchMode::kPsi),
       start_time_(absl::Now()) {
-  nodes_.reserve(1024);
-  open_.reserve(1024);
-  nodes_.push_back(SearchNode{bdm_.Empty(), kNoParent, start_ << 4});
-  if (options_.mode == SearchMode::kPsi) {
-    regret_.reserve(1024);
-    regret_.push_back(0.0);
-  }
-  open_.Push(OpenList::MakeEntry(0.0, 0, 0));
+  nodes_.Grow();
+  const uint32_t root =
+      nodes_.Add(SearchNode{bdm_.Empty(), SearchNode::kNoParent, start_ << 4});
+  if (options_.mode == SearchMode::kPsi) nodes_.payload(root) = 0.0;
+  open_.Push(0.0, root);
 }
 
 size_t PlanSearch::bytes_per_node() const {
-  return sizeof(SearchNode) + sizeof(OpenEntry) +
+  return sizeof(SearchNode) + sizeof(uint32_t) +
          (options_.mode == SearchMode::kPsi ? sizeof(double) : 0);
 }
 
 size_t PlanSearch::MemoryBytes() const {
-  return nodes_.capacity() * sizeof(SearchNode) + open_.bytes() +
-         regret_.capacity() * sizeof(double) + bdm_.chain_bytes();
+  return nodes_.bytes() + open_.bytes() + bdm_.chain_bytes();
 }
 
 SearchStats PlanSearch::stats() const {
@@ -170,42 +166,27 @@ bool PlanSearch::CheckLimits() {
 }
 
 bool PlanSearch::Reserve(size_t extra) {
-  if (nodes_.size() + extra <= nodes_.capacity() &&
-      open_.size() + extra <= open_.capacity() &&
-      (regret_.empty() || regret_.size() + extra <= regret_.capacity())) {
-    return true;
-  }
-  if (nodes_.size() + extra > size_t{kNoParent}) return false;
   const int64_t budget = options_.budget.max_memory_bytes;
-  auto room = [&]() -> int64_t {
-    if (budget == 0) return -1;
-    return std::max<int64_t>(0, budget - static_cast<int64_t>(MemoryBytes()));
-  };
-  if (!GrowWithin(nodes_, extra, room())) return false;
-  if (open_.size() + extra > open_.capacity()) {
-    const size_t need = open_.size() + extra;
-    size_t target = std::max<size_t>({need, 2 * open_.capacity(), 1024});
-    const int64_t r = room();
-    if (r >= 0) {
-      target = std::min(target,
-                        open_.capacity() + static_cast<size_t>(r) /
-                                               sizeof(OpenEntry));
-      if (target < need) return false;
-    }
-    open_.reserve(target);
+  const bool grow = !nodes_.HasRoom(extra);
+  if (budget > 0) {
+    // The open list and the BDM chain grow by at most doubling during one
+    // expansion; charge that growth in advance so the budget holds.
+    const size_t projected = nodes_.bytes() +
+                             (grow ? nodes_.chunk_bytes() : 0) +
+                             2 * (open_.bytes() + bdm_.chain_bytes());
+    if (static_cast<int64_t>(projected) > budget) return false;
   }
-  if (!regret_.empty() && !GrowWithin(regret_, extra, room())) return false;
-  return true;
+  return !grow || nodes_.Grow();
 }
 
 void PlanSearch::Emit(uint32_t id) {
-  const SearchNode& leaf = nodes_[id];
+  const SearchNode leaf = nodes_[id];
   PlanResult& r = solution_;
   r.rank = ++results_;
   r.actions.assign(steps_, 0);
   uint32_t i = id;
   for (uint32_t t = steps_; t > 0; --t) {
-    r.actions[t - 1] = static_cast<int>(nodes_[i].state_action & 0xF);
+    r.actions[t - 1] = nodes_[i].action();
     i = nodes_[i].parent;
   }
   absl::StatusOr<double> reward = automaton_->Run(start_, r.actions, &r.states);
@@ -221,6 +202,7 @@ PlanSearch::StepStatus PlanSearch::Step() {
   if (!CheckLimits()) return StepStatus::kStopped;
   const SearchMode mode = options_.mode;
   const int64_t max_nodes = options_.budget.max_nodes;
+  const int m = automaton_->num_actions();
   for (int iteration = 0; iteration < kCheckInterval; ++iteration) {
     if (open_.empty()) {
       Stop(StopReason::kExhausted);
@@ -230,8 +212,8 @@ PlanSearch::StepStatus PlanSearch::Step() {
       Stop(StopReason::kNodeLimit);
       return StepStatus::kStopped;
     }
-    const OpenEntry entry = open_.top();
-    const uint32_t id = entry.node();
+    const double priority = open_.top_priority();
+    const uint32_t id = open_.top_node();
     const SearchNode node = nodes_[id];
     const uint32_t t = node.prefix.length;
     if (t == steps_) {
@@ -244,45 +226,43 @@ PlanSearch::StepStatus PlanSearch::Step() {
       }
       return StepStatus::kSolution;
     }
-    const StateId s = node.state_action >> 4;
-    uint64_t mask = mode == SearchMode::kPsi
-                        ? all_actions_
-                        : dp_->OptimalMask(static_cast<int>(t), s);
+    const StateId s = node.state();
+    const int ti = static_cast<int>(t);
+    const uint64_t mask =
+        mode == SearchMode::kPsi ? all_actions_ : dp_->OptimalMask(ti, s);
     if (!Reserve(static_cast<size_t>(std::popcount(mask)))) {
       Stop(StopReason::kMemoryLimit);
       return StepStatus::kStopped;
     }
     open_.Pop();
     ++expanded_;
-    const uint32_t child_depth = t + 1;
-    const bool child_terminal = child_depth == steps_;
-    const int ti = static_cast<int>(t);
-    while (mask != 0) {
-      const int a = std::countr_zero(mask);
-      mask &= mask - 1;
-      const StateId next = automaton_->Next(ti, s, static_cast<ActionId>(a));
-      const uint32_t child_id = static_cast<uint32_t>(nodes_.size());
-      nodes_.push_back(SearchNode{bdm_.Extend(node.prefix, static_cast<Symbol>(a)),
-                                  id, (next << 4) | static_cast<uint32_t>(a)});
-      const BdmPrefix& p = nodes_.back().prefix;
-      double priority;
+    const bool child_terminal = t + 1 == steps_;
+    const StateId* next_row = automaton_->NextRow(ti) + size_t{s} * m;
+    // Decreasing action order: with last-in-first-out ties, siblings of
+    // equal priority come out in increasing action order.
+    for (int a = m - 1; a >= 0; --a) {
+      if (!((mask >> a) & 1)) continue;
+      const StateId next = next_row[a];
+      const SearchNode child{bdm_.Extend(node.prefix, static_cast<Symbol>(a)),
+                             id, (next << 4) | static_cast<uint32_t>(a)};
+      const uint32_t child_id = nodes_.Add(child);
+      double p;
       if (mode == SearchMode::kCopsPaper) {
-        priority = bdm_.Cost(p);
+        p = bdm_.Cost(child.prefix);
       } else {
-        double bound =
-            child_terminal ? bdm_.Cost(p) : bdm_.LowerBound(p, steps_);
+        double bound = child_terminal ? bdm_.Cost(child.prefix)
+                                      : bound_->Bound(bdm_, child.prefix);
         if (mode == SearchMode::kPsi) {
           const double lost =
-              std::max(0.0, dp_->Value(ti, s) -
-                                automaton_->Reward(ti, s, a) -
+              std::max(0.0, dp_->Value(ti, s) - automaton_->Reward(ti, s, a) -
                                 dp_->Value(ti + 1, next));
-          const double regret = regret_[id] + lost;
-          regret_.push_back(regret);
+          const double regret = nodes_.payload(id) + lost;
+          nodes_.payload(child_id) = regret;
           bound = regret + beta_ * bound;
         }
-        priority = std::max(bound, entry.priority);
+        p = std::max(bound, priority);
       }
-      open_.Push(OpenList::MakeEntry(priority, child_depth, child_id));
+      open_.Push(p, child_id);
     }
   }
   return StepStatus::kInProgress;

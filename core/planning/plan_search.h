@@ -15,11 +15,17 @@
 // The search is a Fast-Downward-style engine: Step() advances by at most
 // kCheckInterval expansions and returns whether a sequence was found or the
 // search stopped, so a driver can stream results, enforce budgets and cancel.
-// Nodes live in an arena addressed by uint32 index with parent indices (no
-// copied sequences): 40 bytes per node + 16 per open-list entry (+ 8 in kPsi
-// mode) + 24 per completed BDM block shared by all descendants. The tie rule
-// among equal priorities is OpenList's: deeper node first, then the node
-// created first.
+// Nodes live in a NodeArena addressed by uint32 index with parent indices (no
+// copied sequences): 40 bytes per node + 4 per open-list entry (+ 8 in kPsi
+// mode) + 24 per completed BDM block, shared by all descendants. The tie rule
+// among equal priorities is OpenList's: the node generated last first, and
+// siblings in increasing action order (depth-first, lexicographic among
+// ties).
+//
+// Memory budget: before every expansion the search charges the arena (plus a
+// new chunk if one is needed) and twice the open list and BDM chain (room for
+// their geometric growth); it stops with kMemoryLimit rather than exceed
+// max_memory_bytes.
 //
 // Thread-safety: a PlanSearch is used by one thread at a time, except
 // Cancel(), which any thread may call at any time; the search stops within
@@ -41,7 +47,9 @@
 #include "core/complexity/bdm.h"
 #include "core/complexity/ctm_table.h"
 #include "core/complexity/incremental_bdm.h"
+#include "core/planning/completion_bound.h"
 #include "core/planning/dynamic_programming.h"
+#include "core/planning/node_arena.h"
 #include "core/planning/open_list.h"
 #include "core/planning/search_types.h"
 
@@ -60,28 +68,25 @@ struct SearchOptions {
   DpOptions dp;  // used when no DpSolution is given
 };
 
-// One node of the search tree (t = prefix.length symbols chosen so far).
-struct SearchNode {
-  BdmPrefix prefix;
-  uint32_t parent;        // arena index of the parent; kNoParent at the root
-  uint32_t state_action;  // state << 4 | action that led here
+// Precomputed objects a caller (the server) may share between searches; null
+// members are computed by Create().
+struct SearchCaches {
+  std::shared_ptr<const DpSolution> dp;
+  // kCopsExact and kPsi; must match the table, config and T + 1.
+  std::shared_ptr<const CompletionBound> bound;
 };
-static_assert(sizeof(SearchNode) == 40);
 
 class PlanSearch {
  public:
-  static constexpr uint32_t kNoParent = 0xFFFFFFFFu;
-
   enum class StepStatus { kInProgress, kSolution, kStopped };
 
   // INVALID_ARGUMENT for: an invalid BDM config, a table whose alphabet is
   // smaller than the number of actions, a bad start state or beta, negative
-  // budgets, or a DpSolution of another shape. `dp` may be shared between
-  // searches; null means solve it here.
+  // budgets, or cached objects of another shape.
   static absl::StatusOr<std::unique_ptr<PlanSearch>> Create(
       std::shared_ptr<const Automaton> automaton,
       std::shared_ptr<const CtmTable> table, SearchOptions options,
-      std::shared_ptr<const DpSolution> dp = nullptr);
+      SearchCaches caches = {});
 
   // Expands up to kCheckInterval nodes. kSolution: solution() holds the next
   // sequence. kStopped: stop_reason() says why; further calls return
@@ -107,9 +112,8 @@ class PlanSearch {
   size_t bytes_per_node() const;
 
  private:
-  PlanSearch(std::shared_ptr<const Automaton> automaton,
-             std::shared_ptr<const DpSolution> dp, IncrementalBdm bdm,
-             SearchOptions options, StateId start);
+  PlanSearch(std::shared_ptr<const Automaton> automaton, SearchCaches caches,
+             IncrementalBdm bdm, SearchOptions options, StateId start);
 
   void Stop(StopReason reason) { stop_reason_ = reason; }
   bool CheckLimits();
@@ -120,6 +124,7 @@ class PlanSearch {
 
   std::shared_ptr<const Automaton> automaton_;
   std::shared_ptr<const DpSolution> dp_;
+  std::shared_ptr<const CompletionBound> bound_;  // kCopsExact, kPsi
   IncrementalBdm bdm_;
   SearchOptions options_;
   StateId start_;
@@ -127,8 +132,7 @@ class PlanSearch {
   uint64_t all_actions_;
   double beta_;
 
-  std::vector<SearchNode> nodes_;
-  std::vector<double> regret_;  // kPsi: reward lost so far, per node
+  NodeArena nodes_;  // kPsi: payload = reward lost so far
   OpenList open_;
   PlanResult solution_;
 

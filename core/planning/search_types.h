@@ -18,13 +18,13 @@
 namespace kplan {
 
 enum class StopReason {
-  kNone,          // still running
-  kFoundK,        // max_results sequences were handed out
-  kExhausted,     // every candidate sequence was handed out
-  kNodeLimit,     // max_nodes nodes were expanded
-  kMemoryLimit,   // the search would exceed max_memory_bytes
-  kDeadline,      // the deadline passed
-  kCancelled,     // the cancel flag was set or Cancel() was called
+  kNone,         // still running
+  kFoundK,       // max_results sequences were handed out
+  kExhausted,    // every candidate sequence was handed out
+  kNodeLimit,    // max_nodes nodes were expanded
+  kMemoryLimit,  // the search would exceed max_memory_bytes
+  kDeadline,     // the deadline passed
+  kCancelled,    // the cancel flag was set or Cancel() was called
 };
 
 std::string_view StopReasonName(StopReason reason);
@@ -57,8 +57,8 @@ struct SearchStats {
   int64_t nodes_expanded = 0;   // nodes taken from the open list
   int64_t nodes_generated = 0;  // nodes put into the arena
   int64_t results = 0;
-  int64_t open = 0;             // nodes still in the open list
-  int64_t memory_bytes = 0;     // reserved by arena, open list, BDM chain
+  int64_t open = 0;          // nodes still in the open list
+  int64_t memory_bytes = 0;  // reserved by arena, open list, BDM chain
   absl::Duration elapsed;
 };
 

@@ -1,6 +1,7 @@
 // The kplan CLI against a real kplan-server: output format, input order,
 // errors on stderr with a non-zero exit.
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <fstream>
@@ -34,14 +35,19 @@ std::string Slurp(const std::string& path) {
 
 // Runs the kplan binary with `args` (shell-quoted by the caller).
 Result RunCli(const std::string& args, const std::string& stdin_text = "") {
-  const std::string dir = ::testing::TempDir();
-  const std::string in = dir + "/cli.in", out = dir + "/cli.out",
-                    err = dir + "/cli.err";
+  // Unique names: ctest runs the tests of this file in parallel processes.
+  static int counter = 0;
+  const std::string base = absl::StrCat(::testing::TempDir(), "/kplan-cli-",
+                                        ::getpid(), "-", counter++);
+  const std::string in = base + ".in", out = base + ".out", err = base + ".err";
   std::ofstream(in) << stdin_text;
   const std::string cmd = absl::StrCat(KPLAN_CLI_BINARY, " ", args, " <", in,
                                        " >", out, " 2>", err);
   const int status = std::system(cmd.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, Slurp(out), Slurp(err)};
+  Result result{WIFEXITED(status) ? WEXITSTATUS(status) : -1, Slurp(out),
+                Slurp(err)};
+  for (const std::string& f : {in, out, err}) std::remove(f.c_str());
+  return result;
 }
 
 class CliTest : public ::testing::Test {

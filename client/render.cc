@@ -1,0 +1,180 @@
+#include "client/render.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
+
+namespace kplan::client {
+namespace {
+
+std::string JsonString(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out.push_back('\\');
+    out.push_back(c);
+  }
+  return out + "\"";
+}
+
+// Room outline, obstacles and goals of one panel at (x0, y0), `cell` px.
+void DrawRoom(const v1::GridWorld& g, double x0, double y0, double cell,
+              std::string* svg) {
+  absl::StrAppendFormat(
+      svg,
+      "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" "
+      "fill=\"none\" stroke=\"#444\" stroke-width=\"1\"/>\n",
+      x0, y0, cell * g.width(), cell * g.height());
+  for (const v1::Cell& c : g.obstacles()) {
+    absl::StrAppendFormat(svg,
+                          "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" "
+                          "height=\"%.1f\" fill=\"#222\"/>\n",
+                          x0 + cell * (c.x() - 1), y0 + cell * (c.y() - 1),
+                          cell, cell);
+  }
+  for (const v1::Cell& c : g.goals()) {
+    absl::StrAppendFormat(svg,
+                          "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" "
+                          "height=\"%.1f\" fill=\"#e8b400\"/>\n",
+                          x0 + cell * (c.x() - 1), y0 + cell * (c.y() - 1),
+                          cell, cell);
+  }
+}
+
+void DrawPath(const Path& path, double x0, double y0, double cell,
+              const std::string& colour, std::string* svg) {
+  if (path.empty()) return;
+  std::vector<std::string> points;
+  for (const v1::Cell& c : path) {
+    points.push_back(absl::StrFormat("%.1f,%.1f", x0 + cell * (c.x() - 0.5),
+                                     y0 + cell * (c.y() - 0.5)));
+  }
+  absl::StrAppendFormat(svg,
+                        "<polyline points=\"%s\" fill=\"none\" stroke=\"%s\" "
+                        "stroke-width=\"%.1f\" stroke-linejoin=\"round\"/>\n",
+                        absl::StrJoin(points, " "), colour,
+                        std::max(1.0, cell / 3));
+  absl::StrAppendFormat(svg,
+                        "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"%.1f\" "
+                        "fill=\"%s\"/>\n",
+                        x0 + cell * (path[0].x() - 0.5),
+                        y0 + cell * (path[0].y() - 0.5),
+                        std::max(2.0, cell / 2), colour);
+}
+
+}  // namespace
+
+std::string AsciiRoom(const v1::GridWorld& g, const Path& path) {
+  std::vector<std::string> rows(g.height(), std::string(g.width(), '.'));
+  for (const v1::Cell& c : g.obstacles()) rows[c.y() - 1][c.x() - 1] = '#';
+  for (size_t i = 0; i < path.size(); ++i) {
+    rows[path[i].y() - 1][path[i].x() - 1] = static_cast<char>('0' + i % 10);
+  }
+  for (const v1::Cell& c : g.goals()) rows[c.y() - 1][c.x() - 1] = 'G';
+  if (g.has_start()) rows[g.start().y() - 1][g.start().x() - 1] = 'S';
+  std::string out;
+  for (const std::string& row : rows) absl::StrAppend(&out, row, "\n");
+  return out;
+}
+
+std::string SvgTrajectories(const v1::GridWorld& g,
+                            const std::vector<Path>& paths,
+                            const std::vector<std::string>& titles) {
+  const int n = static_cast<int>(paths.size());
+  const int columns = std::max(1, std::min(n, 6));
+  const int rows = std::max(1, (n + columns - 1) / columns);
+  const double panel = 160, cell = panel / std::max(g.width(), g.height());
+  const double pad = 24;
+  std::string svg = absl::StrFormat(
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" "
+      "height=\"%.0f\" font-family=\"sans-serif\" font-size=\"11\">\n"
+      "<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n",
+      columns * (panel + pad) + pad, rows * (panel + pad) + pad);
+  for (int i = 0; i < n; ++i) {
+    const double x0 = pad + (i % columns) * (panel + pad);
+    const double y0 = pad + (i / columns) * (panel + pad);
+    DrawRoom(g, x0, y0, cell, &svg);
+    DrawPath(paths[i], x0, y0, cell, "#1f5fbf", &svg);
+    absl::StrAppendFormat(
+        &svg, "<text x=\"%.1f\" y=\"%.1f\">%s</text>\n", x0, y0 - 6,
+        i < static_cast<int>(titles.size()) ? titles[i] : absl::StrCat(i + 1));
+  }
+  return svg + "</svg>\n";
+}
+
+std::string SvgHeatMap(const v1::GridWorld& g,
+                       const std::vector<double>& values,
+                       const std::vector<Path>& paths,
+                       const std::vector<std::string>& labels,
+                       const std::string& title) {
+  const double size = 480, cell = size / std::max(g.width(), g.height());
+  const double pad = 30;
+  double lo = INFINITY, hi = -INFINITY;
+  for (double v : values) {
+    if (std::isfinite(v)) {
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  }
+  std::string svg = absl::StrFormat(
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" "
+      "height=\"%.0f\" font-family=\"sans-serif\" font-size=\"12\">\n"
+      "<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n"
+      "<text x=\"%.0f\" y=\"18\">%s</text>\n",
+      size + 2 * pad, size + 2 * pad, pad, title);
+  for (int y = 1; y <= g.height(); ++y) {
+    for (int x = 1; x <= g.width(); ++x) {
+      const size_t s = static_cast<size_t>((y - 1) * g.width() + (x - 1));
+      std::string fill = "#bbbbbb";
+      if (s < values.size() && std::isfinite(values[s])) {
+        const double f = hi > lo ? (values[s] - lo) / (hi - lo) : 1.0;
+        fill = absl::StrFormat(
+            "rgb(%d,%d,%d)", static_cast<int>(40 + 200 * f),
+            static_cast<int>(60 + 60 * (1 - std::abs(2 * f - 1))),
+            static_cast<int>(40 + 200 * (1 - f)));
+      }
+      absl::StrAppendFormat(&svg,
+                            "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" "
+                            "height=\"%.2f\" fill=\"%s\"/>\n",
+                            pad + cell * (x - 1), pad + cell * (y - 1), cell,
+                            cell, fill);
+    }
+  }
+  DrawRoom(g, pad, pad, cell, &svg);
+  const char* colours[] = {"#00e060", "#fff200", "#ffffff", "#ff40ff"};
+  for (size_t i = 0; i < paths.size(); ++i) {
+    DrawPath(paths[i], pad, pad, cell, colours[i % 4], &svg);
+    if (!paths[i].empty() && i < labels.size()) {
+      absl::StrAppendFormat(&svg,
+                            "<text x=\"%.1f\" y=\"%.1f\" fill=\"black\" "
+                            "font-weight=\"bold\">%s</text>\n",
+                            pad + cell * paths[i][0].x(),
+                            pad + cell * (paths[i][0].y() - 1), labels[i]);
+    }
+  }
+  absl::StrAppendFormat(&svg,
+                        "<text x=\"%.0f\" y=\"%.0f\">V_0 from %.3g (blue) to "
+                        "%.3g (red); grey: no plan</text>\n",
+                        pad, size + pad + 20, lo, hi);
+  return svg + "</svg>\n";
+}
+
+std::string JsonSolution(const v1::Solution& s) {
+  std::vector<std::string> names, cells;
+  for (const std::string& n : s.action_names()) names.push_back(JsonString(n));
+  for (const v1::Cell& c : s.cells()) {
+    cells.push_back(absl::StrFormat("[%d,%d]", c.x(), c.y()));
+  }
+  return absl::StrFormat(
+      "{\"rank\":%d,\"complexity\":%.17g,\"reward\":%.17g,\"objective\":%.17g,"
+      "\"actions\":[%s],\"digits\":%s,\"states\":[%s],\"cells\":[%s],"
+      "\"nodes_expanded\":%d,\"elapsed_seconds\":%.6f}",
+      s.rank(), s.complexity(), s.reward(), s.objective(),
+      absl::StrJoin(names, ","), JsonString(s.digits()),
+      absl::StrJoin(s.states(), ","), absl::StrJoin(cells, ","),
+      s.nodes_expanded(), s.elapsed_seconds());
+}
+
+}  // namespace kplan::client

@@ -1,0 +1,39 @@
+// Renderings of planning results for people and scripts: ASCII rooms, SVG
+// figures like the paper's (trajectories, Fig. 1; value heat maps with
+// trajectories, Figs. 2-3) and JSON lines. Pure functions.
+#ifndef KPLAN_CLIENT_RENDER_H_
+#define KPLAN_CLIENT_RENDER_H_
+
+#include <string>
+#include <vector>
+
+#include "kplan/v1/automaton.pb.h"
+#include "kplan/v1/planning.pb.h"
+
+namespace kplan::client {
+
+using Path = std::vector<v1::Cell>;
+
+// The room, '.' free, '#' obstacle, 'G' goal, 'S' start, and the path drawn
+// with the step index (mod 10) of its last visit to each cell.
+std::string AsciiRoom(const v1::GridWorld& grid, const Path& path);
+
+// Small multiples: one panel per path with its title.
+std::string SvgTrajectories(const v1::GridWorld& grid,
+                            const std::vector<Path>& paths,
+                            const std::vector<std::string>& titles);
+
+// Cells coloured by value (blue low, red high; -inf grey) with paths on top.
+std::string SvgHeatMap(const v1::GridWorld& grid,
+                       const std::vector<double>& values,
+                       const std::vector<Path>& paths,
+                       const std::vector<std::string>& labels,
+                       const std::string& title);
+
+// One JSON object: rank, complexity, reward, objective, actions (names),
+// digits, states, cells ([x, y] pairs), nodes_expanded, elapsed_seconds.
+std::string JsonSolution(const v1::Solution& solution);
+
+}  // namespace kplan::client
+
+#endif  // KPLAN_CLIENT_RENDER_H_

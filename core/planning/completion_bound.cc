@@ -1,0 +1,99 @@
+#include "core/planning/completion_bound.h"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "absl/status/status.h"
+
+namespace kplan {
+
+std::vector<std::vector<double>> CompletionBound::BuildMins(
+    const CtmTable& table, int target) {
+  const NormalizedIndex& index = table.index();
+  std::vector<std::vector<double>> mins(std::max(target, 1));
+  if (target < 2) return mins;
+  std::vector<double> below(index.Size(target));
+  for (uint32_t i = 0; i < below.size(); ++i) {
+    below[i] = table.ValueAt(target, i);
+  }
+  for (int n = target - 1; n >= 1; --n) {
+    const uint32_t size = index.Size(n);
+    const uint32_t next_size = index.Size(n + 1);
+    std::vector<double> cur(size);
+    for (uint32_t i = 0; i < size; ++i) {
+      const uint32_t first = index.Child(n, i, 0);
+      const uint32_t end = i + 1 < size ? index.Child(n, i + 1, 0) : next_size;
+      double m = below[first];
+      for (uint32_t c = first + 1; c < end; ++c) m = std::min(m, below[c]);
+      cur[i] = m;
+    }
+    mins[n] = cur;
+    below = std::move(cur);
+  }
+  return mins;
+}
+
+absl::StatusOr<CompletionBound> CompletionBound::Create(
+    std::shared_ptr<const CtmTable> table, BdmConfig config,
+    uint32_t final_length) {
+  if (table == nullptr) return absl::InvalidArgumentError("table is missing");
+  if (absl::Status s = ValidateBdmConfig(config, *table); !s.ok()) return s;
+  CompletionBound b;
+  b.config_ = config;
+  b.final_length_ = final_length;
+  if (config.partition != Partition::kCorrelated) {
+    const uint32_t l = static_cast<uint32_t>(config.block);
+    b.rest_ = final_length % l;
+    b.tail_kept_ = config.partition == Partition::kRecursive && b.rest_ > 0 &&
+                   b.rest_ >= static_cast<uint32_t>(config.min_length);
+    if (final_length >= l) b.full_min_ = BuildMins(*table, config.block);
+    if (b.tail_kept_)
+      b.tail_min_ = BuildMins(*table, static_cast<int>(b.rest_));
+  }
+  b.table_ = std::move(table);
+  return b;
+}
+
+size_t CompletionBound::bytes() const {
+  size_t n = 0;
+  for (const auto& v : full_min_) n += v.capacity() * sizeof(double);
+  for (const auto& v : tail_min_) n += v.capacity() * sizeof(double);
+  return n;
+}
+
+double CompletionBound::Bound(const IncrementalBdm& bdm,
+                              const BdmPrefix& p) const {
+  const double base = bdm.LowerBound(p, final_length_);
+  if (config_.partition == Partition::kCorrelated) return base;
+  const uint32_t l = static_cast<uint32_t>(config_.block);
+  const uint32_t done = p.length / l;
+  const uint32_t total = final_length_ / l;
+  double tail = 0;
+  double open_full = 0;
+  if (done < total) {
+    if (p.open_length > 0) {
+      open_full = full_min_[p.open_length][p.index];
+      if (done > 0) {
+        open_full = std::min(open_full, std::log2((done + 1.0) / done));
+      }
+    }
+    if (tail_kept_) tail = table_->MinValue(static_cast<int>(rest_));
+  } else if (tail_kept_) {
+    tail = p.open_length > 0 ? tail_min_[p.open_length][p.index]
+                             : table_->MinValue(static_cast<int>(rest_));
+  }
+  // Future full blocks (the open one included): at least one new block, or
+  // all copies of earlier ones (at most `done` copies of any block so far).
+  double future = 0;
+  if (total > done) {
+    const uint32_t j = total - done;
+    future = table_->MinValue(config_.block);
+    if (done > 0) {
+      future = std::min(future, std::log2((done + double(j)) / done));
+    }
+  }
+  return std::max(base, p.full_bits + std::max(future, open_full) + tail);
+}
+
+}  // namespace kplan

@@ -1,0 +1,192 @@
+#include "server/automaton_mapping.h"
+
+#include "absl/status/status.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "google/protobuf/io/coded_stream.h"
+#include "google/protobuf/io/zero_copy_stream_impl_lite.h"
+
+namespace kplan::server {
+namespace {
+
+absl::Status Prefixed(const absl::Status& s, absl::string_view prefix) {
+  return absl::Status(s.code(), absl::StrCat(prefix, s.message()));
+}
+
+absl::Status CheckSize(int64_t states, int64_t actions, int64_t horizon,
+                       const ServerLimits& limits, absl::string_view where) {
+  const int64_t size = states * actions * (horizon + 1);
+  if (states > 0 && actions > 0 && horizon >= 0 &&
+      size > limits.max_automaton_size) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "%s has |S| * |A| * (T + 1) = %d * %d * %d = %d; this server's limit "
+        "(--max_automaton_size) is %d",
+        where, states, actions, horizon + 1, size, limits.max_automaton_size));
+  }
+  return absl::OkStatus();
+}
+
+GridActions ToCore(v1::GridActionSet set) {
+  switch (set) {
+    case v1::GRID_ACTION_SET_FOUR:
+      return GridActions::kFour;
+    case v1::GRID_ACTION_SET_EIGHT:
+      return GridActions::kEight;
+    case v1::GRID_ACTION_SET_NINE:
+      return GridActions::kNine;
+    default:
+      return GridActions::kFive;
+  }
+}
+
+Cell ToCore(const v1::Cell& c) { return Cell{c.x(), c.y()}; }
+
+absl::StatusOr<ResolvedAutomaton> ResolveInline(
+    const v1::InlineAutomaton& proto, const ServerLimits& limits) {
+  if (absl::Status s = CheckSize(proto.num_states(), proto.action_names_size(),
+                                 proto.horizon(), limits, "automaton.inline");
+      !s.ok()) {
+    return s;
+  }
+  AutomatonSpec spec;
+  spec.num_states = proto.num_states();
+  spec.action_names.assign(proto.action_names().begin(),
+                           proto.action_names().end());
+  spec.horizon = proto.horizon();
+  spec.start_state = proto.start_state();
+  for (const v1::NextLayer& layer : proto.next()) {
+    spec.next.emplace_back(layer.states().begin(), layer.states().end());
+  }
+  for (const v1::RewardLayer& layer : proto.reward()) {
+    spec.reward.emplace_back(layer.values().begin(), layer.values().end());
+  }
+  absl::StatusOr<Automaton> automaton = Automaton::Create(std::move(spec));
+  if (!automaton.ok()) return Prefixed(automaton.status(), "automaton.inline.");
+  ResolvedAutomaton out;
+  out.automaton = std::make_shared<const Automaton>(*std::move(automaton));
+  return out;
+}
+
+}  // namespace
+
+v1::Cell ToProto(Cell cell) {
+  v1::Cell out;
+  out.set_x(cell.x);
+  out.set_y(cell.y);
+  return out;
+}
+
+v1::GridWorld ToProto(const GridSpec& spec) {
+  v1::GridWorld out;
+  out.set_width(spec.width);
+  out.set_height(spec.height);
+  switch (spec.actions) {
+    case GridActions::kFour:
+      out.set_actions(v1::GRID_ACTION_SET_FOUR);
+      break;
+    case GridActions::kFive:
+      out.set_actions(v1::GRID_ACTION_SET_FIVE);
+      break;
+    case GridActions::kEight:
+      out.set_actions(v1::GRID_ACTION_SET_EIGHT);
+      break;
+    case GridActions::kNine:
+      out.set_actions(v1::GRID_ACTION_SET_NINE);
+      break;
+  }
+  *out.mutable_start() = ToProto(spec.start);
+  for (Cell c : spec.goals) *out.add_goals() = ToProto(c);
+  for (Cell c : spec.obstacles) *out.add_obstacles() = ToProto(c);
+  out.set_horizon(spec.horizon);
+  return out;
+}
+
+absl::StatusOr<GridSpec> ToGridSpec(const v1::GridWorld& proto) {
+  const GridActions actions = ToCore(proto.actions());
+  GridSpec spec;
+  switch (proto.preset()) {
+    case v1::GRID_PRESET_UNSPECIFIED:
+      break;
+    case v1::GRID_PRESET_EVAL1:
+      if (!proto.has_size() || proto.size() < 2) {
+        return absl::InvalidArgumentError(absl::StrFormat(
+            "automaton.grid.size must be >= 2 for preset EVAL1, got %s",
+            proto.has_size() ? absl::StrCat(proto.size()) : "none"));
+      }
+      spec = Eval1(proto.size(), actions);
+      break;
+    case v1::GRID_PRESET_EVAL2_CORNER:
+      spec = Eval2Corner(actions);
+      break;
+    case v1::GRID_PRESET_EVAL2_CENTER:
+      spec = Eval2Center(actions);
+      break;
+    default:
+      return absl::InvalidArgumentError(absl::StrFormat(
+          "automaton.grid.preset: unknown value %d", proto.preset()));
+  }
+  spec.actions = actions;
+  if (proto.has_size()) spec.width = spec.height = proto.size();
+  if (proto.has_width()) spec.width = proto.width();
+  if (proto.has_height()) spec.height = proto.height();
+  if (proto.has_start()) spec.start = ToCore(proto.start());
+  if (proto.goals_size() > 0) {
+    spec.goals.clear();
+    for (const v1::Cell& c : proto.goals()) spec.goals.push_back(ToCore(c));
+  } else if (proto.preset() == v1::GRID_PRESET_UNSPECIFIED) {
+    spec.goals.clear();  // no silent default goal without a preset
+  }
+  for (const v1::Cell& c : proto.obstacles()) {
+    spec.obstacles.push_back(ToCore(c));
+  }
+  if (proto.has_horizon()) {
+    spec.horizon = proto.horizon();
+  } else if (proto.preset() == v1::GRID_PRESET_UNSPECIFIED) {
+    return absl::InvalidArgumentError(
+        "automaton.grid.horizon is required without a preset");
+  }
+  return spec;
+}
+
+absl::StatusOr<ResolvedAutomaton> ResolveAutomaton(const v1::Automaton& proto,
+                                                   const ServerLimits& limits) {
+  absl::StatusOr<ResolvedAutomaton> out;
+  switch (proto.kind_case()) {
+    case v1::Automaton::kInline:
+      out = ResolveInline(proto.inline_(), limits);
+      break;
+    case v1::Automaton::kGrid: {
+      absl::StatusOr<GridSpec> spec = ToGridSpec(proto.grid());
+      if (!spec.ok()) return spec.status();
+      if (absl::Status s = CheckSize(int64_t{spec->width} * spec->height,
+                                     GridActionCount(spec->actions),
+                                     spec->horizon, limits, "automaton.grid");
+          !s.ok()) {
+        return s;
+      }
+      absl::StatusOr<Automaton> automaton = MakeGridWorld(*spec);
+      if (!automaton.ok()) {
+        return Prefixed(automaton.status(), "automaton.grid.");
+      }
+      out = ResolvedAutomaton{
+          std::make_shared<const Automaton>(*std::move(automaton)),
+          *std::move(spec), ""};
+      break;
+    }
+    case v1::Automaton::KIND_NOT_SET:
+      return absl::InvalidArgumentError(
+          "automaton must be set: give automaton.inline or automaton.grid");
+  }
+  if (!out.ok()) return out.status();
+  std::string key;
+  google::protobuf::io::StringOutputStream stream(&key);
+  {
+    google::protobuf::io::CodedOutputStream coded(&stream);
+    coded.SetSerializationDeterministic(true);
+    proto.SerializeToCodedStream(&coded);
+  }
+  out->content_key = std::move(key);
+  return out;
+}
+
+}  // namespace kplan::server

@@ -1,0 +1,76 @@
+// StreamSearch: drives a PlanSearch and streams what it finds.
+//
+// Loops "while the search has not stopped": each Step() expands up to
+// kCheckInterval nodes; a found sequence is written at once; a Progress
+// event goes out every `interval`; client cancellation (or the server
+// cancelling calls at shutdown) cancels the search within one step. Writes
+// block while the client is not reading (HTTP/2 flow control), which pauses
+// the search instead of buffering results without bound. The last event is
+// the Summary; the status says why the search stopped (see FinalStatus).
+#ifndef KPLAN_SERVER_SEARCH_STREAM_H_
+#define KPLAN_SERVER_SEARCH_STREAM_H_
+
+#include "absl/time/clock.h"
+#include "core/planning/plan_search.h"
+#include "grpcpp/grpcpp.h"
+#include "server/automaton_mapping.h"
+#include "server/request_log.h"
+#include "server/search_mapping.h"
+
+namespace kplan::server {
+
+template <typename Response>
+grpc::Status StreamSearch(grpc::ServerContext* context, PlanSearch& search,
+                          const SearchBudget& budget, absl::Duration interval,
+                          const ResolvedAutomaton& automaton,
+                          grpc::ServerWriter<Response>* writer,
+                          RequestLog& log) {
+  absl::Time next_progress = absl::Now() + interval;
+  bool client_gone = false;
+  while (true) {
+    if (context->IsCancelled()) search.Cancel();
+    const PlanSearch::StepStatus step = search.Step();
+    if (step == PlanSearch::StepStatus::kStopped) break;
+    if (step == PlanSearch::StepStatus::kSolution && !client_gone) {
+      Response event;
+      FillSolution(search.solution(), *automaton.automaton, automaton.grid,
+                   event.mutable_solution());
+      if (!writer->Write(event)) {
+        client_gone = true;
+        search.Cancel();
+      }
+    }
+    const absl::Time now = absl::Now();
+    if (now >= next_progress && !client_gone) {
+      Response event;
+      FillProgress(search.stats(), event.mutable_progress());
+      if (!writer->Write(event)) {
+        client_gone = true;
+        search.Cancel();
+      }
+      next_progress = now + interval;
+    }
+  }
+  const SearchStats stats = search.stats();
+  if (!client_gone) {
+    Response event;
+    v1::Summary* summary = event.mutable_summary();
+    summary->set_stop_reason(ToProto(search.stop_reason()));
+    FillProgress(stats, summary->mutable_progress());
+    summary->set_optimal_reward(search.dp().Value(0, search.start_state()));
+    summary->set_start_state(static_cast<int32_t>(search.start_state()));
+    summary->set_bytes_per_node(static_cast<int64_t>(search.bytes_per_node()));
+    if (automaton.grid.has_value()) {
+      *summary->mutable_grid() = ToProto(*automaton.grid);
+    }
+    writer->Write(event);
+  }
+  log.Add("solutions", stats.results);
+  log.Add("nodes", stats.nodes_expanded);
+  log.Add("stop", std::string(StopReasonName(search.stop_reason())));
+  return FinalStatus(search.stop_reason(), budget, stats.results);
+}
+
+}  // namespace kplan::server
+
+#endif  // KPLAN_SERVER_SEARCH_STREAM_H_

@@ -1,0 +1,53 @@
+// ServerState: what every request shares: the CTM tables (immutable), the
+// limits, the caches and the search slots. Built once at start-up; every
+// member is either immutable or thread-safe, so handlers on any thread use
+// it without further locking.
+#ifndef KPLAN_SERVER_SERVER_STATE_H_
+#define KPLAN_SERVER_SERVER_STATE_H_
+
+#include <cstddef>
+
+#include "core/complexity/ctm_table_set.h"
+#include "core/planning/admissible_set.h"
+#include "core/planning/completion_bound.h"
+#include "core/planning/dynamic_programming.h"
+#include "core/planning/stage_classes.h"
+#include "server/search_slots.h"
+#include "server/server_limits.h"
+#include "server/shared_cache.h"
+
+namespace kplan::server {
+
+struct CacheSizes {
+  size_t dp_bytes = size_t{256} << 20;
+  // Sorted stage classes, admissible sets and completion bounds.
+  size_t complexity_bytes = size_t{512} << 20;
+};
+
+struct ServerState {
+  ServerState(const CtmTableSet* tables, ServerLimits limits,
+              CacheSizes caches = {})
+      : tables(tables),
+        limits(limits),
+        dp_cache(caches.dp_bytes),
+        classes_cache(caches.complexity_bytes / 2),
+        admissible_cache(caches.complexity_bytes / 4),
+        bound_cache(caches.complexity_bytes / 4),
+        slots(limits.max_concurrent_searches) {}
+
+  const CtmTableSet* tables;
+  const ServerLimits limits;
+  // Keyed by the automaton's content.
+  SharedCache<DpSolution> dp_cache;
+  // Keyed by table, BDM config, |A| and stage length.
+  SharedCache<StageClasses> classes_cache;
+  // ... plus the limit.
+  SharedCache<AdmissibleSet> admissible_cache;
+  // Keyed by table, BDM config and final length.
+  SharedCache<CompletionBound> bound_cache;
+  SearchSlots slots;
+};
+
+}  // namespace kplan::server
+
+#endif  // KPLAN_SERVER_SERVER_STATE_H_

@@ -1,0 +1,122 @@
+// SharedCache<V>: a thread-safe LRU cache of immutable values, bounded in
+// bytes, that computes each missing value once.
+//
+// GetOrCompute(key, compute) returns the cached value, or runs `compute`
+// without holding the lock; threads asking for the same key meanwhile wait
+// for that one computation instead of repeating it. Errors are handed to
+// every waiter and not cached. A value larger than the whole budget is
+// returned but not kept. Safe to call from any number of threads.
+#ifndef KPLAN_SERVER_SHARED_CACHE_H_
+#define KPLAN_SERVER_SHARED_CACHE_H_
+
+#include <cstdint>
+#include <list>
+#include <memory>
+#include <string>
+#include <utility>
+
+#include "absl/container/flat_hash_map.h"
+#include "absl/functional/function_ref.h"
+#include "absl/status/statusor.h"
+#include "absl/synchronization/mutex.h"
+#include "absl/synchronization/notification.h"
+
+namespace kplan::server {
+
+struct CacheStats {
+  int64_t hits = 0;    // answered from the cache or a computation under way
+  int64_t misses = 0;  // started a computation
+  int64_t entries = 0;
+  int64_t bytes = 0;
+};
+
+template <typename V>
+class SharedCache {
+ public:
+  using Value = std::shared_ptr<const V>;
+  using Compute = absl::FunctionRef<absl::StatusOr<Value>()>;
+  using Size = absl::FunctionRef<size_t(const V&)>;
+
+  explicit SharedCache(size_t max_bytes) : max_bytes_(max_bytes) {}
+
+  absl::StatusOr<Value> GetOrCompute(const std::string& key, Compute compute,
+                                     Size bytes) {
+    std::shared_ptr<Pending> pending;
+    bool owner = false;
+    {
+      absl::MutexLock lock(&mu_);
+      if (auto it = entries_.find(key); it != entries_.end()) {
+        lru_.splice(lru_.begin(), lru_, it->second.lru);
+        ++hits_;
+        return it->second.value;
+      }
+      if (auto it = pending_.find(key); it != pending_.end()) {
+        pending = it->second;
+        ++hits_;
+      } else {
+        pending = std::make_shared<Pending>();
+        pending_.emplace(key, pending);
+        owner = true;
+        ++misses_;
+      }
+    }
+    if (!owner) {
+      pending->done.WaitForNotification();
+      return pending->result;
+    }
+    pending->result = compute();
+    {
+      absl::MutexLock lock(&mu_);
+      pending_.erase(key);
+      if (pending->result.ok()) Insert(key, *pending->result, bytes);
+    }
+    pending->done.Notify();
+    return pending->result;
+  }
+
+  CacheStats stats() const {
+    absl::MutexLock lock(&mu_);
+    return CacheStats{hits_, misses_, static_cast<int64_t>(entries_.size()),
+                      static_cast<int64_t>(bytes_)};
+  }
+
+ private:
+  struct Pending {
+    absl::Notification done;
+    absl::StatusOr<Value> result;
+  };
+  struct Entry {
+    Value value;
+    size_t bytes;
+    std::list<std::string>::iterator lru;
+  };
+
+  void Insert(const std::string& key, const Value& value, Size bytes)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
+    const size_t size = bytes(*value) + key.size() + sizeof(Entry);
+    if (size > max_bytes_) return;
+    while (bytes_ + size > max_bytes_ && !lru_.empty()) {
+      auto it = entries_.find(lru_.back());
+      bytes_ -= it->second.bytes;
+      entries_.erase(it);
+      lru_.pop_back();
+    }
+    lru_.push_front(key);
+    entries_.emplace(key, Entry{value, size, lru_.begin()});
+    bytes_ += size;
+  }
+
+  const size_t max_bytes_;
+  mutable absl::Mutex mu_;
+  absl::flat_hash_map<std::string, Entry> entries_ ABSL_GUARDED_BY(mu_);
+  absl::flat_hash_map<std::string, std::shared_ptr<Pending>> pending_
+      ABSL_GUARDED_BY(mu_);
+  std::list<std::string> lru_ ABSL_GUARDED_BY(mu_);  // most recent first
+  size_t bytes_ ABSL_GUARDED_BY(mu_) = 0;
+  int64_t hits_ ABSL_GUARDED_BY(mu_) = 0;
+  int64_t misses_ ABSL_GUARDED_BY(mu_) = 0;
+};
+
+}  // namespace kplan::server
+
+#endif  // KPLAN_SERVER_SHARED_CACHE_H_

@@ -1,0 +1,8 @@
+kplan_add_test(planning_test
+  SOURCES
+    cops_vector_test.cc
+    dynamic_programming_test.cc
+    exact_search_test.cc
+    plan_search_test.cc
+    scap_test.cc
+  LIBS kplan_test_support)

@@ -1,0 +1,195 @@
+// PlanSearch: streaming, budgets, cancellation and validation (synthetic
+// tables, no shared data needed).
+#include "core/planning/plan_search.h"
+
+#include <atomic>
+#include <thread>
+
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "planning_test_util.h"
+
+namespace kplan {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::MakeGrid;
+using testing::MakeTestTable;
+
+SearchOptions Options(SearchMode mode, int64_t k) {
+  SearchOptions o;
+  o.mode = mode;
+  o.bdm.block = 6;
+  o.budget.max_results = k;
+  return o;
+}
+
+TEST(PlanSearchTest, StreamsResultsWithStatesRewardAndCounters) {
+  auto m = MakeGrid(Eval1(5, GridActions::kFive));
+  auto search = PlanSearch::Create(m, MakeTestTable(5, 8),
+                                   Options(SearchMode::kCopsPaper, 5));
+  ASSERT_TRUE(search.ok()) << search.status();
+  int seen = 0;
+  const StopReason reason = (*search)->Run([&](const PlanResult& r) {
+    ++seen;
+    EXPECT_EQ(r.rank, seen);
+    EXPECT_EQ(r.actions.size(), 8u);
+    EXPECT_EQ(r.states.size(), 9u);
+    EXPECT_EQ(r.reward, 1.0);
+    EXPECT_EQ(r.objective, r.reward);
+    EXPECT_EQ(r.states.back(), 24u);  // goal (5,5)
+    EXPECT_GT(r.complexity, 0);
+    EXPECT_GT(r.nodes_expanded, 0);
+    return true;
+  });
+  EXPECT_EQ(reason, StopReason::kFoundK);
+  EXPECT_EQ(seen, 5);
+  EXPECT_EQ((*search)->Step(), PlanSearch::StepStatus::kStopped);
+  EXPECT_FALSE((*search)->Next().has_value());
+  const SearchStats stats = (*search)->stats();
+  EXPECT_EQ(stats.results, 5);
+  EXPECT_GT(stats.memory_bytes, 0);
+  EXPECT_EQ((*search)->bytes_per_node(), 44u);
+}
+
+TEST(PlanSearchTest, ExhaustsSmallTrees) {
+  // 4-action 3x3 room: C(4, 2) = 6 optimal sequences.
+  auto m = MakeGrid(Eval1(3, GridActions::kFour));
+  auto search = PlanSearch::Create(m, MakeTestTable(4, 8),
+                                   Options(SearchMode::kCopsPaper, 0));
+  ASSERT_TRUE(search.ok());
+  int n = 0;
+  EXPECT_EQ((*search)->Run([&](const PlanResult&) { return ++n, true; }),
+            StopReason::kExhausted);
+  EXPECT_EQ(n, 6);
+}
+
+TEST(PlanSearchTest, NodeBudget) {
+  auto m = MakeGrid(Eval1(8, GridActions::kFive));
+  SearchOptions o = Options(SearchMode::kCopsExact, 0);
+  o.budget.max_nodes = 100;
+  auto search = PlanSearch::Create(m, MakeTestTable(5, 8), o);
+  ASSERT_TRUE(search.ok());
+  EXPECT_EQ((*search)->Run([](const PlanResult&) { return true; }),
+            StopReason::kNodeLimit);
+  EXPECT_EQ((*search)->stats().nodes_expanded, 100);
+}
+
+TEST(PlanSearchTest, MemoryBudget) {
+  auto m = MakeGrid(Eval1(8, GridActions::kFive));
+  SearchOptions o = Options(SearchMode::kPsi, 0);
+  o.beta = 1;
+  o.budget.max_memory_bytes = 16 << 20;
+  auto search = PlanSearch::Create(m, MakeTestTable(5, 8), o);
+  ASSERT_TRUE(search.ok());
+  EXPECT_EQ((*search)->Run([](const PlanResult&) { return true; }),
+            StopReason::kMemoryLimit);
+  EXPECT_LE((*search)->stats().memory_bytes, 16 << 20);
+  EXPECT_GT((*search)->stats().nodes_expanded, 10000);
+}
+
+TEST(PlanSearchTest, CancelFlagAndCancelMethod) {
+  auto m = MakeGrid(Eval1(8, GridActions::kFive));
+  std::atomic<bool> cancel{true};
+  SearchOptions o = Options(SearchMode::kCopsPaper, 0);
+  o.budget.cancel = &cancel;
+  auto search = PlanSearch::Create(m, MakeTestTable(5, 8), o);
+  ASSERT_TRUE(search.ok());
+  EXPECT_EQ((*search)->Step(), PlanSearch::StepStatus::kStopped);
+  EXPECT_EQ((*search)->stop_reason(), StopReason::kCancelled);
+  EXPECT_EQ((*search)->stats().nodes_expanded, 0);
+
+  // Cancel() from the result callback: the next Step() stops.
+  search = PlanSearch::Create(m, MakeTestTable(5, 8),
+                              Options(SearchMode::kCopsPaper, 0));
+  ASSERT_TRUE(search.ok());
+  PlanSearch* s = search->get();
+  int n = 0;
+  while (s->Step() != PlanSearch::StepStatus::kStopped) {
+    if (s->stats().results > 0 && n++ == 0) s->Cancel();
+  }
+  EXPECT_EQ(s->stop_reason(), StopReason::kCancelled);
+  EXPECT_EQ(s->stats().results, 1);
+
+  // A callback returning false cancels too.
+  search = PlanSearch::Create(m, MakeTestTable(5, 8),
+                              Options(SearchMode::kCopsPaper, 0));
+  ASSERT_TRUE(search.ok());
+  EXPECT_EQ((*search)->Run([](const PlanResult&) { return false; }),
+            StopReason::kCancelled);
+}
+
+TEST(PlanSearchTest, CancelFromAnotherThread) {
+  // An effectively endless search (every action, no result limit) stops
+  // once another thread raises the flag.
+  auto m = MakeGrid(Eval1(40, GridActions::kFive));
+  std::atomic<bool> cancel{false};
+  SearchOptions o = Options(SearchMode::kPsi, 0);
+  o.beta = 1;
+  o.budget.cancel = &cancel;
+  o.budget.max_memory_bytes = int64_t{1} << 30;  // safety net only
+  auto search = PlanSearch::Create(m, MakeTestTable(5, 8), o);
+  ASSERT_TRUE(search.ok());
+  std::thread other([&] { cancel.store(true); });
+  const StopReason reason =
+      (*search)->Run([](const PlanResult&) { return true; });
+  other.join();
+  EXPECT_EQ(reason, StopReason::kCancelled);
+}
+
+TEST(PlanSearchTest, DeadlineInThePast) {
+  auto m = MakeGrid(Eval1(8, GridActions::kFive));
+  SearchOptions o = Options(SearchMode::kCopsPaper, 0);
+  o.budget.deadline = absl::Now() - absl::Seconds(1);
+  auto search = PlanSearch::Create(m, MakeTestTable(5, 8), o);
+  ASSERT_TRUE(search.ok());
+  EXPECT_FALSE((*search)->Next().has_value());
+  EXPECT_EQ((*search)->stop_reason(), StopReason::kDeadline);
+}
+
+TEST(PlanSearchTest, Validation) {
+  auto m = MakeGrid(Eval1(4, GridActions::kFive));
+  auto table = MakeTestTable(4, 8);
+  EXPECT_THAT(PlanSearch::Create(m, table, Options(SearchMode::kCopsPaper, 1))
+                  .status()
+                  .message(),
+              HasSubstr("table alphabet must be >= the number of actions 5, "
+                        "got 4"));
+  table = MakeTestTable(5, 8);
+  SearchOptions o = Options(SearchMode::kPsi, 1);
+  o.beta = -1;
+  EXPECT_THAT(PlanSearch::Create(m, table, o).status().message(),
+              HasSubstr("beta must be finite and >= 0, got -1"));
+  o = Options(SearchMode::kCopsPaper, -2);
+  EXPECT_THAT(PlanSearch::Create(m, table, o).status().message(),
+              HasSubstr("max_results must be >= 0, got -2"));
+  o = Options(SearchMode::kCopsPaper, 1);
+  o.start_state = 99;
+  EXPECT_THAT(PlanSearch::Create(m, table, o).status().message(),
+              HasSubstr("start_state must be in 0..15, got 99"));
+  o = Options(SearchMode::kCopsPaper, 1);
+  o.bdm.block = 20;
+  EXPECT_FALSE(PlanSearch::Create(m, table, o).ok());
+  auto other = MakeGrid(Eval1(5, GridActions::kFive));
+  auto dp = std::make_shared<const DpSolution>(*DpSolution::Solve(*other));
+  EXPECT_THAT(PlanSearch::Create(m, table, Options(SearchMode::kCopsPaper, 1),
+                                 SearchCaches{dp, nullptr})
+                  .status()
+                  .message(),
+              HasSubstr("dp must be solved for this automaton"));
+}
+
+TEST(PlanSearchTest, Deterministic) {
+  auto m = MakeGrid(Eval1(6, GridActions::kFive));
+  auto run = [&] {
+    auto search = PlanSearch::Create(m, MakeTestTable(5, 8, 7),
+                                     Options(SearchMode::kCopsPaper, 20));
+    std::vector<std::vector<int>> out;
+    while (auto r = (*search)->Next()) out.push_back(r->actions);
+    return out;
+  };
+  EXPECT_EQ(run(), run());
+}
+
+}  // namespace
+}  // namespace kplan
