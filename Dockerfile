@@ -10,7 +10,7 @@
 FROM debian:bookworm AS builder
 WORKDIR /src
 COPY tools/install-deps.sh tools/install-deps.sh
-RUN ./tools/install-deps.sh && rm -rf /var/lib/apt/lists/*
+RUN ./tools/install-deps.sh build-only && rm -rf /var/lib/apt/lists/*
 COPY . .
 RUN cmake -S . -B /build -DCMAKE_BUILD_TYPE=Release \
       -DKPLAN_BUILD_TESTS=OFF -DKPLAN_BUILD_BENCH=OFF \
@@ -22,14 +22,15 @@ FROM debian:bookworm-slim
 RUN apt-get update \
  && apt-get install -y --no-install-recommends \
       libgrpc++1.51 libgrpc29 libprotobuf32 libabsl20220623 libspdlog1.10 \
-      libfmt9 \
+      libfmt9 libprometheus-cpp-core1.0 libprometheus-cpp-pull1.0 \
  && rm -rf /var/lib/apt/lists/* \
  && useradd --system --uid 10001 --no-create-home --shell /usr/sbin/nologin kplan
 COPY --from=builder /build/bin/kplan-server /build/bin/kplan /usr/local/bin/
 COPY data/ctm/ /usr/share/kplan/ctm/
 USER 10001
-ENV FLAGS_host=0.0.0.0 FLAGS_port=50051
-EXPOSE 50051
+ENV FLAGS_host=0.0.0.0 FLAGS_port=50051 FLAGS_metrics_port=9464
+# gRPC, and Prometheus metrics (GET /metrics).
+EXPOSE 50051 9464
 HEALTHCHECK --interval=10s --timeout=5s --start-period=15s --retries=3 \
   CMD kplan health --server=127.0.0.1:${FLAGS_port} --timeout_ms=3000 || exit 1
-ENTRYPOINT ["kplan-server", "--tryfromenv=host,port,ctm_dir,ctm_tables,max_batch_sequences,max_sequence_length,max_message_bytes,drain_seconds,log_level"]
+ENTRYPOINT ["kplan-server", "--tryfromenv=host,port,metrics_port,ctm_dir,ctm_tables,max_batch_sequences,max_sequence_length,max_message_bytes,max_automaton_size,max_results,max_nodes,max_memory_bytes,max_concurrent_searches,dp_cache_bytes,complexity_cache_bytes,drain_seconds,log_level"]

@@ -72,10 +72,14 @@ cleanup() {
 }
 trap cleanup EXIT
 exec 3< <(exec buildah run --isolation chroot --env FLAGS_host=127.0.0.1 --env FLAGS_port="$port" \
+  --env FLAGS_metrics_port=0 \
   "$ctr" -- "${entrypoint[@]}" 2>"$work/server.log")
 server_pid=$!
-read -r line <&3 || { cat "$work/server.log"; exit 1; }
-echo "test-image: $line"
+while read -r line <&3; do
+  echo "test-image: $line"
+  case $line in *"listening on"*) break ;; esac
+done
+[[ $line == *"listening on"* ]] || { cat "$work/server.log"; exit 1; }
 
 in_image() { buildah run --isolation chroot --env FLAGS_port="$port" "$ctr" -- "$@"; }
 echo "test-image: HEALTHCHECK: $healthcheck"

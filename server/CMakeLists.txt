@@ -2,13 +2,16 @@
 add_library(kplan_service STATIC
   automaton_mapping.cc
   estimator_mapping.cc
+  metrics.cc
   planner_service.cc
   planning_handlers.cc
   request_log.cc
   scap_handler.cc
   search_mapping.cc
   table_info.cc)
-target_link_libraries(kplan_service PUBLIC kplan_core kplan_proto spdlog::spdlog)
+find_package(prometheus-cpp CONFIG REQUIRED)
+target_link_libraries(kplan_service PUBLIC kplan_core kplan_proto spdlog::spdlog
+  prometheus-cpp::pull)
 target_compile_definitions(kplan_service PRIVATE KPLAN_VERSION="${PROJECT_VERSION}")
 
 set(KPLAN_CTM_DIR "${PROJECT_SOURCE_DIR}/data/ctm" CACHE PATH

@@ -22,6 +22,7 @@
 #include "grpcpp/ext/proto_server_reflection_plugin.h"
 #include "grpcpp/grpcpp.h"
 #include "grpcpp/health_check_service_interface.h"
+#include "server/metrics.h"
 #include "server/planner_service.h"
 #include "server/server_limits.h"
 #include "spdlog/sinks/stdout_color_sinks.h"
@@ -54,6 +55,8 @@ ABSL_FLAG(int64_t, complexity_cache_bytes, int64_t{512} << 20,
           "requests");
 ABSL_FLAG(double, drain_seconds, 5.0,
           "On SIGTERM, time in-flight requests get to finish");
+ABSL_FLAG(int, metrics_port, 9464,
+          "Port of the Prometheus /metrics endpoint (0: a free port, -1: off)");
 ABSL_FLAG(std::string, log_level, "info",
           "trace, debug, info, warn, error or off");
 
@@ -106,7 +109,20 @@ int Run() {
   caches.dp_bytes = static_cast<size_t>(absl::GetFlag(FLAGS_dp_cache_bytes));
   caches.complexity_bytes =
       static_cast<size_t>(absl::GetFlag(FLAGS_complexity_cache_bytes));
-  kplan::server::PlannerService service(&tables, limits, caches);
+  kplan::server::Metrics metrics;
+  if (const int port = absl::GetFlag(FLAGS_metrics_port); port >= 0) {
+    if (absl::Status s = metrics.Serve(absl::GetFlag(FLAGS_host), port);
+        !s.ok()) {
+      spdlog::critical("{}", s.ToString());
+      return 1;
+    }
+    // Printed before the "listening" line, which tells that all is ready.
+    std::printf("kplan-server metrics on %s:%d\n",
+                absl::GetFlag(FLAGS_host).c_str(), metrics.port());
+    spdlog::info("metrics on http://{}:{}/metrics", absl::GetFlag(FLAGS_host),
+                 metrics.port());
+  }
+  kplan::server::PlannerService service(&tables, limits, caches, &metrics);
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();

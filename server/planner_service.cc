@@ -21,8 +21,8 @@ grpc::Status ToGrpc(const absl::Status& status) {
 }
 
 PlannerService::PlannerService(const CtmTableSet* tables, ServerLimits limits,
-                               CacheSizes caches)
-    : state_(tables, limits, caches) {}
+                               CacheSizes caches, Metrics* metrics)
+    : state_(tables, limits, caches, metrics) {}
 
 grpc::Status PlannerService::Estimate(
     const v1::EstimateComplexityRequest& request,
@@ -103,7 +103,7 @@ grpc::Status PlannerService::Estimate(
 grpc::Status PlannerService::EstimateComplexity(
     grpc::ServerContext* context, const v1::EstimateComplexityRequest* request,
     v1::EstimateComplexityResponse* response) {
-  RequestLog log(context, "EstimateComplexity");
+  RequestLog log(context, "EstimateComplexity", state_.metrics);
   log.Add("sequences", request->sequences_size());
   if (!request->estimator().table().empty()) {
     log.Add("table", request->estimator().table());
@@ -116,7 +116,7 @@ grpc::Status PlannerService::EstimateComplexity(
 grpc::Status PlannerService::ListTables(grpc::ServerContext* context,
                                         const v1::ListTablesRequest* request,
                                         v1::ListTablesResponse* response) {
-  RequestLog log(context, "ListTables");
+  RequestLog log(context, "ListTables", state_.metrics);
   for (const auto& table : state_.tables->List()) {
     FillTableInfo(*table, response->add_tables());
   }
@@ -127,7 +127,7 @@ grpc::Status PlannerService::ListTables(grpc::ServerContext* context,
 grpc::Status PlannerService::GetServerInfo(
     grpc::ServerContext* context, const v1::GetServerInfoRequest* request,
     v1::GetServerInfoResponse* response) {
-  RequestLog log(context, "GetServerInfo");
+  RequestLog log(context, "GetServerInfo", state_.metrics);
   response->set_version(KPLAN_VERSION);
   for (const auto& table : state_.tables->List()) {
     FillTableInfo(*table, response->add_tables());
@@ -148,7 +148,7 @@ grpc::Status PlannerService::GetServerInfo(
 grpc::Status PlannerService::SolveOptimal(
     grpc::ServerContext* context, const v1::SolveOptimalRequest* request,
     v1::SolveOptimalResponse* response) {
-  RequestLog log(context, "SolveOptimal");
+  RequestLog log(context, "SolveOptimal", state_.metrics);
   grpc::Status status = HandleSolveOptimal(state_, *request, response, log);
   if (!status.ok()) response->Clear();
   return log.Finish(status);
@@ -157,21 +157,21 @@ grpc::Status PlannerService::SolveOptimal(
 grpc::Status PlannerService::Cops(
     grpc::ServerContext* context, const v1::CopsRequest* request,
     grpc::ServerWriter<v1::CopsResponse>* writer) {
-  RequestLog log(context, "Cops");
+  RequestLog log(context, "Cops", state_.metrics);
   return log.Finish(HandleCops(state_, context, *request, writer, log));
 }
 
 grpc::Status PlannerService::Scap(
     grpc::ServerContext* context, const v1::ScapRequest* request,
     grpc::ServerWriter<v1::ScapResponse>* writer) {
-  RequestLog log(context, "Scap");
+  RequestLog log(context, "Scap", state_.metrics);
   return log.Finish(HandleScap(state_, context, *request, writer, log));
 }
 
 grpc::Status PlannerService::Plan(
     grpc::ServerContext* context, const v1::PlanRequest* request,
     grpc::ServerWriter<v1::PlanResponse>* writer) {
-  RequestLog log(context, "Plan");
+  RequestLog log(context, "Plan", state_.metrics);
   return log.Finish(HandlePlan(state_, context, *request, writer, log));
 }
 

@@ -20,9 +20,10 @@ namespace kplan::server {
 
 class PlannerService final : public v1::Planner::Service {
  public:
-  // `tables` must outlive the service and not change while it runs.
+  // `tables` and `metrics` must outlive the service; the tables must not
+  // change while it runs.
   PlannerService(const CtmTableSet* tables, ServerLimits limits,
-                 CacheSizes caches = {});
+                 CacheSizes caches, Metrics* metrics);
 
   grpc::Status EstimateComplexity(
       grpc::ServerContext* context,

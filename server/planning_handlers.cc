@@ -222,8 +222,12 @@ grpc::Status HandleCops(ServerState& state, grpc::ServerContext* context,
                     request.start_state(), request.has_progress_interval_ms(),
                     request.progress_interval_ms(), mode, 0.0, log);
   if (!prepared.ok()) return ToGrpc(prepared.status());
-  return StreamSearch(context, *prepared->search, prepared->budget,
-                      prepared->interval, prepared->automaton, writer, log);
+  ActiveSearch active(state.metrics);
+  grpc::Status status =
+      StreamSearch(context, *prepared->search, prepared->budget,
+                   prepared->interval, prepared->automaton, writer, log);
+  state.metrics->AddNodes("Cops", prepared->search->stats().nodes_expanded);
+  return status;
 }
 
 grpc::Status HandlePlan(ServerState& state, grpc::ServerContext* context,
@@ -239,8 +243,12 @@ grpc::Status HandlePlan(ServerState& state, grpc::ServerContext* context,
       SearchMode::kPsi, request.beta(), log);
   if (!prepared.ok()) return ToGrpc(prepared.status());
   log.Add("beta", absl::StrCat(request.beta()));
-  return StreamSearch(context, *prepared->search, prepared->budget,
-                      prepared->interval, prepared->automaton, writer, log);
+  ActiveSearch active(state.metrics);
+  grpc::Status status =
+      StreamSearch(context, *prepared->search, prepared->budget,
+                   prepared->interval, prepared->automaton, writer, log);
+  state.metrics->AddNodes("Plan", prepared->search->stats().nodes_expanded);
+  return status;
 }
 
 }  // namespace kplan::server

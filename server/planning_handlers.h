@@ -12,6 +12,20 @@
 
 namespace kplan::server {
 
+// Counts one search in kplan_active_searches while alive.
+class ActiveSearch {
+ public:
+  explicit ActiveSearch(Metrics* metrics) : metrics_(metrics) {
+    metrics_->active_searches().Increment();
+  }
+  ~ActiveSearch() { metrics_->active_searches().Decrement(); }
+  ActiveSearch(const ActiveSearch&) = delete;
+  ActiveSearch& operator=(const ActiveSearch&) = delete;
+
+ private:
+  Metrics* metrics_;
+};
+
 grpc::Status HandleSolveOptimal(ServerState& state,
                                 const v1::SolveOptimalRequest& request,
                                 v1::SolveOptimalResponse* response,

@@ -16,8 +16,12 @@ std::string CodeName(grpc::StatusCode code) {
 
 }  // namespace
 
-RequestLog::RequestLog(const grpc::ServerContext* context, const char* method)
-    : method_(method), peer_(context->peer()), start_(absl::Now()) {}
+RequestLog::RequestLog(const grpc::ServerContext* context, const char* method,
+                       Metrics* metrics)
+    : method_(method),
+      metrics_(metrics),
+      peer_(context->peer()),
+      start_(absl::Now()) {}
 
 void RequestLog::Add(const char* key, int64_t value) {
   absl::StrAppend(&fields_, " ", key, "=", value);
@@ -28,7 +32,12 @@ void RequestLog::Add(const char* key, const std::string& value) {
 }
 
 grpc::Status RequestLog::Finish(const grpc::Status& status) {
-  const double ms = absl::ToDoubleMilliseconds(absl::Now() - start_);
+  const absl::Duration elapsed = absl::Now() - start_;
+  const double ms = absl::ToDoubleMilliseconds(elapsed);
+  if (metrics_ != nullptr) {
+    metrics_->RecordRequest(method_, CodeName(status.error_code()),
+                            absl::ToDoubleSeconds(elapsed));
+  }
   if (status.ok()) {
     spdlog::info("method={} peer={} code=OK latency_ms={:.3f}{}", method_,
                  peer_, ms, fields_);

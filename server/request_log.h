@@ -11,12 +11,15 @@
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
 #include "grpcpp/grpcpp.h"
+#include "server/metrics.h"
 
 namespace kplan::server {
 
 class RequestLog {
  public:
-  RequestLog(const grpc::ServerContext* context, const char* method);
+  // `metrics` (optional) also counts the request and its latency.
+  RequestLog(const grpc::ServerContext* context, const char* method,
+             Metrics* metrics = nullptr);
 
   void Add(const char* key, int64_t value);
   void Add(const char* key, const std::string& value);
@@ -27,6 +30,7 @@ class RequestLog {
 
  private:
   const char* method_;
+  Metrics* metrics_;
   std::string peer_;
   std::string fields_;
   absl::Time start_;

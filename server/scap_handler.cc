@@ -29,7 +29,8 @@ absl::StatusOr<std::vector<double>> PerStage(
     const char* field, bool allow_infinity) {
   if (values.size() != 1 && values.size() != stages) {
     return absl::InvalidArgumentError(
-        absl::StrFormat("%s must have 1 or %d (one per stage) entries, got %d",
+        absl::StrFormat("%s must have 1 entry (for every stage) or %d (one "
+                        "per stage), got %d",
                         field, stages, values.size()));
   }
   std::vector<double> out(stages, values[0]);
@@ -108,6 +109,7 @@ grpc::Status HandleScap(ServerState& state, grpc::ServerContext* context,
                                         "(--max_concurrent_searches)",
                                         state.slots.capacity()));
   }
+  ActiveSearch active(state.metrics);
   const absl::Time start_time = absl::Now();
   absl::StatusOr<ResolvedAutomaton> automaton =
       ResolveAutomaton(request.automaton(), state.limits);

@@ -6,12 +6,14 @@
 #define KPLAN_SERVER_SERVER_STATE_H_
 
 #include <cstddef>
+#include <functional>
 
 #include "core/complexity/ctm_table_set.h"
 #include "core/planning/admissible_set.h"
 #include "core/planning/completion_bound.h"
 #include "core/planning/dynamic_programming.h"
 #include "core/planning/stage_classes.h"
+#include "server/metrics.h"
 #include "server/search_slots.h"
 #include "server/server_limits.h"
 #include "server/shared_cache.h"
@@ -25,18 +27,24 @@ struct CacheSizes {
 };
 
 struct ServerState {
-  ServerState(const CtmTableSet* tables, ServerLimits limits,
-              CacheSizes caches = {})
+  // `metrics` must outlive the state.
+  ServerState(const CtmTableSet* tables, ServerLimits limits, CacheSizes caches,
+              Metrics* metrics)
       : tables(tables),
         limits(limits),
-        dp_cache(caches.dp_bytes),
-        classes_cache(caches.complexity_bytes / 2),
-        admissible_cache(caches.complexity_bytes / 4),
-        bound_cache(caches.complexity_bytes / 4),
+        metrics(metrics),
+        dp_cache(caches.dp_bytes, Hook(metrics, "dp")),
+        classes_cache(caches.complexity_bytes / 2,
+                      Hook(metrics, "stage_classes")),
+        admissible_cache(caches.complexity_bytes / 4,
+                         Hook(metrics, "admissible_sets")),
+        bound_cache(caches.complexity_bytes / 4,
+                    Hook(metrics, "completion_bounds")),
         slots(limits.max_concurrent_searches) {}
 
   const CtmTableSet* tables;
   const ServerLimits limits;
+  Metrics* metrics;
   // Keyed by the automaton's content.
   SharedCache<DpSolution> dp_cache;
   // Keyed by table, BDM config, |A| and stage length.
@@ -46,6 +54,11 @@ struct ServerState {
   // Keyed by table, BDM config and final length.
   SharedCache<CompletionBound> bound_cache;
   SearchSlots slots;
+
+ private:
+  static std::function<void(bool)> Hook(Metrics* metrics, const char* name) {
+    return [metrics, name](bool hit) { metrics->RecordCache(name, hit); };
+  }
 };
 
 }  // namespace kplan::server

@@ -10,6 +10,7 @@
 #define KPLAN_SERVER_SHARED_CACHE_H_
 
 #include <cstdint>
+#include <functional>
 #include <list>
 #include <memory>
 #include <string>
@@ -37,18 +38,25 @@ class SharedCache {
   using Compute = absl::FunctionRef<absl::StatusOr<Value>()>;
   using Size = absl::FunctionRef<size_t(const V&)>;
 
-  explicit SharedCache(size_t max_bytes) : max_bytes_(max_bytes) {}
+  // `on_lookup(hit)` (optional) is called for every lookup, without the
+  // lock held: for metrics.
+  explicit SharedCache(size_t max_bytes,
+                       std::function<void(bool hit)> on_lookup = nullptr)
+      : max_bytes_(max_bytes), on_lookup_(std::move(on_lookup)) {}
 
   absl::StatusOr<Value> GetOrCompute(const std::string& key, Compute compute,
                                      Size bytes) {
     std::shared_ptr<Pending> pending;
     bool owner = false;
     {
-      absl::MutexLock lock(&mu_);
+      absl::ReleasableMutexLock lock(&mu_);
       if (auto it = entries_.find(key); it != entries_.end()) {
         lru_.splice(lru_.begin(), lru_, it->second.lru);
         ++hits_;
-        return it->second.value;
+        Value value = it->second.value;
+        lock.Release();
+        if (on_lookup_) on_lookup_(true);
+        return value;
       }
       if (auto it = pending_.find(key); it != pending_.end()) {
         pending = it->second;
@@ -60,6 +68,7 @@ class SharedCache {
         ++misses_;
       }
     }
+    if (on_lookup_) on_lookup_(!owner);
     if (!owner) {
       pending->done.WaitForNotification();
       return pending->result;
@@ -107,6 +116,7 @@ class SharedCache {
   }
 
   const size_t max_bytes_;
+  const std::function<void(bool)> on_lookup_;
   mutable absl::Mutex mu_;
   absl::flat_hash_map<std::string, Entry> entries_ ABSL_GUARDED_BY(mu_);
   absl::flat_hash_map<std::string, std::shared_ptr<Pending>> pending_

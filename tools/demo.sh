@@ -6,7 +6,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 ./tools/build.sh
 
-server_flags=(--host=127.0.0.1 --port=0 --log_level=warn)
+server_flags=(--host=127.0.0.1 --port=0 --metrics_port=0 --log_level=warn)
 table=""
 if compgen -G "data/ctm/*.kctm" >/dev/null; then
   table="ctm-b4-d12"
@@ -24,7 +24,13 @@ fi
 exec 3< <(exec ./build/bin/kplan-server "${server_flags[@]}")
 server_pid=$!
 trap 'kill -TERM "$server_pid" 2>/dev/null || true; wait "$server_pid" 2>/dev/null || true' EXIT
-read -r line <&3
+# An earlier "metrics on" line gives the Prometheus endpoint.
+while read -r line <&3; do
+  case $line in
+    *"metrics on"*) metrics=${line##* } ;;
+    *"listening on"*) break ;;
+  esac
+done
 address=${line##* }
 echo "demo: kplan-server is listening on $address"
 

@@ -2,20 +2,31 @@
 # Installs kplan's build and test dependencies from Debian bookworm packages.
 # Idempotent: packages already present are skipped, so re-running is cheap.
 #
-#   tools/install-deps.sh          build and test dependencies
-#   tools/install-deps.sh image    also what deploy/test-image.sh needs
+#   tools/install-deps.sh              build and test dependencies
+#   tools/install-deps.sh build-only   only what compiling the binaries needs
+#                                      (the Dockerfile's builder stage)
+#   tools/install-deps.sh image        also what deploy/test-image.sh needs
 set -euo pipefail
 
-PACKAGES=(
-  build-essential cmake pkg-config git
+BUILD=(
+  build-essential cmake pkg-config
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
-  libabsl-dev libspdlog-dev libgtest-dev libgmock-dev libbenchmark-dev
-  python3 python3-yaml
+  libabsl-dev libspdlog-dev prometheus-cpp-dev
 )
+TEST=(
+  git libgtest-dev libgmock-dev libbenchmark-dev
+  python3 python3-yaml python3-grpcio python3-protobuf nodejs
+)
+PACKAGES=("${BUILD[@]}" "${TEST[@]}")
+# npm: Debian's nodejs needs the npm package; NodeSource's bundles npm and
+# conflicts with it.
+command -v npm >/dev/null || PACKAGES+=(npm)
 for group in "$@"; do
   case "$group" in
+    build-only) PACKAGES=("${BUILD[@]}") ;;
     image) PACKAGES+=(buildah debootstrap fuse-overlayfs uidmap) ;;
-    *) echo "install-deps: unknown group $group (known: image)" >&2; exit 2 ;;
+    *) echo "install-deps: unknown group $group (known: build-only, image)" >&2
+       exit 2 ;;
   esac
 done
 

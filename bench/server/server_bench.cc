@@ -20,8 +20,8 @@ struct LoopbackServer {
     auto table = testing::MakeTestTable(5, 12, 9);
     // Rename through the set: the synthetic table is "test-b5".
     (void)tables.Add(table);
-    service = std::make_unique<server::PlannerService>(&tables,
-                                                       server::ServerLimits());
+    service = std::make_unique<server::PlannerService>(
+        &tables, server::ServerLimits(), server::CacheSizes(), &metrics);
     grpc::ServerBuilder builder;
     builder.AddListeningPort("127.0.0.1:0", grpc::InsecureServerCredentials(),
                              &port);
@@ -32,6 +32,7 @@ struct LoopbackServer {
                             grpc::InsecureChannelCredentials()));
   }
   CtmTableSet tables;
+  server::Metrics metrics;  // counts, no exposer
   std::unique_ptr<server::PlannerService> service;
   std::unique_ptr<grpc::Server> grpc_server;
   std::unique_ptr<v1::Planner::Stub> stub;

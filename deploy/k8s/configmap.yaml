@@ -6,6 +6,8 @@ metadata:
   name: kplan-flags
 data:
   FLAGS_port: "50051"
+  FLAGS_metrics_port: "9464"
+  FLAGS_max_concurrent_searches: "4"
   FLAGS_log_level: "info"
   # In-flight requests get this long after SIGTERM; keep it below
   # terminationGracePeriodSeconds minus the preStop delay.

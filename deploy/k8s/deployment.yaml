@@ -11,6 +11,10 @@ spec:
     metadata:
       labels:
         app.kubernetes.io/component: server
+      annotations:
+        prometheus.io/scrape: "true"
+        prometheus.io/port: "9464"
+        prometheus.io/path: /metrics
     spec:
       # preStop delay (5 s) + drain (FLAGS_drain_seconds, 20 s) + margin.
       terminationGracePeriodSeconds: 35
@@ -28,6 +32,9 @@ spec:
           ports:
             - name: grpc
               containerPort: 50051
+              protocol: TCP
+            - name: metrics
+              containerPort: 9464
               protocol: TCP
           # Native gRPC probes (grpc.health.v1, service "").
           readinessProbe:

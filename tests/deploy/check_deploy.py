@@ -79,6 +79,15 @@ class DeployFilesTest(unittest.TestCase):
         self.assertEqual(address["address"], "kplan")  # the compose service
         self.assertIn("grpc_health_check", cluster["health_checks"][0])
 
+    def test_metrics_port_agrees(self):
+        metrics = re.search(r"FLAGS_metrics_port=(\d+)", self.docker).group(1)
+        self.assertRegex(self.docker, re.compile(rf"^EXPOSE .*\b{metrics}\b", re.M))
+        self.assertEqual(self.flags["FLAGS_metrics_port"], metrics)
+        ports = {p["name"]: p["containerPort"] for p in self.container["ports"]}
+        self.assertEqual(ports["metrics"], int(metrics))
+        annotations = self.deployment["spec"]["template"]["metadata"]["annotations"]
+        self.assertEqual(annotations["prometheus.io/port"], metrics)
+
     def test_images_agree(self):
         image = self.kustomization["images"][0]
         self.assertEqual(self.container["image"], image["name"])

@@ -4,6 +4,8 @@ target_link_libraries(kplan_server_test_support PUBLIC kplan_test_support
 
 kplan_add_test(server_test SOURCES
   estimate_complexity_test.cc
+  invalid_spec_test.cc
+  planning_rpc_test.cc
   scale_out_test.cc
   server_lifecycle_test.cc
   LIBS kplan_server_test_support kplan_proto)

@@ -30,7 +30,8 @@ absl::StatusOr<std::unique_ptr<ServerProcess>> ServerProcess::Start(
           .string();
   int fds[2];
   if (pipe2(fds, O_CLOEXEC) != 0) return absl::InternalError("pipe failed");
-  std::vector<std::string> args = {binary, "--host=127.0.0.1", "--port=0"};
+  std::vector<std::string> args = {binary, "--host=127.0.0.1", "--port=0",
+                                   "--metrics_port=0"};
   args.insert(args.end(), flags.begin(), flags.end());
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
@@ -50,10 +51,30 @@ absl::StatusOr<std::unique_ptr<ServerProcess>> ServerProcess::Start(
   server->pid_ = pid;
   server->stdout_fd_ = fds[0];
 
-  // Read stdout until the "listening on HOST:PORT" line or EOF.
+  // Read stdout until the "listening on HOST:PORT" line or EOF; an earlier
+  // "metrics on HOST:PORT" line gives the metrics port.
   std::string out;
   const absl::Time deadline = absl::Now() + startup_timeout;
-  while (out.find('\n') == std::string::npos) {
+  auto port_of = [](absl::string_view line, int* port) {
+    const size_t colon = line.rfind(':');
+    return colon != absl::string_view::npos &&
+           absl::SimpleAtoi(line.substr(colon + 1), port);
+  };
+  while (true) {
+    const size_t newline = out.find('\n');
+    if (newline != std::string::npos) {
+      const std::string line = out.substr(0, newline);
+      out.erase(0, newline + 1);
+      if (line.find("metrics on") != std::string::npos) {
+        port_of(line, &server->metrics_port_);
+        continue;
+      }
+      if (line.find("listening on") == std::string::npos ||
+          !port_of(line, &server->port_)) {
+        return absl::InternalError(absl::StrCat("unexpected output: ", line));
+      }
+      break;
+    }
     pollfd p{fds[0], POLLIN, 0};
     const int wait_ms =
         static_cast<int>(absl::ToInt64Milliseconds(deadline - absl::Now()));
@@ -68,13 +89,6 @@ absl::StatusOr<std::unique_ptr<ServerProcess>> ServerProcess::Start(
           absl::StrCat("kplan-server exited at start; log:\n", server->Log()));
     }
     out.append(buf, n);
-  }
-  const size_t colon = out.rfind(':', out.find('\n'));
-  if (out.find("listening on") == std::string::npos ||
-      colon == std::string::npos ||
-      !absl::SimpleAtoi(out.substr(colon + 1, out.find('\n') - colon - 1),
-                        &server->port_)) {
-    return absl::InternalError(absl::StrCat("unexpected output: ", out));
   }
   server->address_ = absl::StrCat("127.0.0.1:", server->port_);
   return server;

@@ -33,6 +33,8 @@ class ServerProcess {
   // "127.0.0.1:PORT".
   const std::string& address() const { return address_; }
   int port() const { return port_; }
+  // Port of the /metrics endpoint, 0 if the server has none.
+  int metrics_port() const { return metrics_port_; }
   pid_t pid() const { return pid_; }
 
   // Sends `signal` and waits for the process; returns its exit status
@@ -46,6 +48,7 @@ class ServerProcess {
   pid_t pid_ = -1;
   int stdout_fd_ = -1;
   int port_ = 0;
+  int metrics_port_ = 0;
   int exit_status_ = -1;
   std::string address_;
   std::string log_path_;

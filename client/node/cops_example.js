@@ -1,0 +1,74 @@
+#!/usr/bin/env node
+// Streams COPS on the paper's small room (evaluation 1: 10 x 10, 4 moves)
+// from a kplan-server and prints each solution as it arrives.
+//
+//   node cops_example.js --server=127.0.0.1:50051 [--size=10] [--actions=4]
+//       [--table=ctm-b4-d12] [--k=10] [--mode=paper|exact] [--timeout=60]
+//
+// Exit status: 0 when the search ended normally, 1 on an RPC error (the
+// status and the server's message go to stderr), 2 on bad usage.
+'use strict';
+
+const { parseArgs } = require('node:util');
+const { PlannerClient, eval1Room, copsRequest, grpc } = require('./kplan_client');
+
+function usage(message) {
+  console.error(`cops_example: ${message}`);
+  process.exit(2);
+}
+
+async function main() {
+  let values;
+  try {
+    ({ values } = parseArgs({
+      options: {
+        server: { type: 'string', default: '127.0.0.1:50051' },
+        size: { type: 'string', default: '10' },
+        actions: { type: 'string', default: '4' },
+        table: { type: 'string', default: 'ctm-b4-d12' },
+        k: { type: 'string', default: '10' },
+        mode: { type: 'string', default: 'paper' },
+        timeout: { type: 'string', default: '60' },
+      },
+    }));
+  } catch (e) {
+    usage(e.message);
+  }
+  let request;
+  try {
+    request = copsRequest(eval1Room(Number(values.size), Number(values.actions)),
+        values.table, { k: Number(values.k), mode: values.mode });
+  } catch (e) {
+    usage(e.message);
+  }
+
+  const client = new PlannerClient(values.server);
+  const start = process.hrtime.bigint();
+  const ms = () => Number(process.hrtime.bigint() - start) / 1e6;
+  try {
+    for await (const response of client.cops(request, Number(values.timeout))) {
+      const e = response[response.event];
+      if (response.event === 'solution') {
+        console.log(`#${e.rank}  ${ms().toFixed(1)} ms  reward ${e.reward}  ` +
+            `complexity ${e.complexity.toFixed(3)} bits  actions ${e.digits}`);
+        console.log(`    ${e.actionNames.join(' ')}`);
+        console.log(`    cells ${e.cells.map((c) => `(${c.x},${c.y})`).join(' ')}`);
+      } else if (response.event === 'progress') {
+        console.log(`... ${ms().toFixed(1)} ms  ${e.nodesExpanded} nodes expanded, ` +
+            `frontier ${e.frontier}`);
+      } else {
+        console.log(`summary: ${e.stopReason}, optimal reward ${e.optimalReward}, ` +
+            `${e.progress.solutions} solutions, ${e.progress.nodesExpanded} nodes ` +
+            `expanded, ${(e.progress.elapsedSeconds * 1e3).toFixed(1)} ms on the server`);
+      }
+    }
+  } catch (e) {
+    const code = Object.keys(grpc.status).find((name) => grpc.status[name] === e.code);
+    console.error(`cops: ${code ?? e.code}: ${e.details ?? e.message}`);
+    process.exitCode = 1;
+  } finally {
+    client.close();
+  }
+}
+
+main();

@@ -1,0 +1,73 @@
+#!/usr/bin/python3
+"""Streams COPS on the paper's small room (evaluation 1: 10 x 10, 4 moves)
+from a kplan-server and prints each solution as it arrives.
+
+    PYTHONPATH=STUBS_DIR:client/python /usr/bin/python3 \\
+        client/python/cops_example.py --server=127.0.0.1:50051
+
+Exit status: 0 when the search ended normally, 1 on an RPC error (the
+status and the server's message go to stderr), 2 on bad usage.
+"""
+
+import argparse
+import sys
+import time
+
+import grpc
+
+import kplan_client
+from kplan_client import planning_pb2
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--server", default="127.0.0.1:50051",
+                        help="host:port of kplan-server")
+    parser.add_argument("--size", type=int, default=10,
+                        help="room size n of the EVAL1 preset (n x n)")
+    parser.add_argument("--actions", type=int, default=4,
+                        choices=(4, 5, 8, 9), help="moves of the robot")
+    parser.add_argument("--table", default="ctm-b4-d12",
+                        help="CTM table; its alphabet must match --actions")
+    parser.add_argument("--k", type=int, default=10,
+                        help="sequences to ask for")
+    parser.add_argument("--mode", default="paper", choices=("paper", "exact"))
+    parser.add_argument("--timeout", type=float, default=60.0,
+                        help="deadline of the call, seconds")
+    args = parser.parse_args(argv)
+
+    request = kplan_client.cops_request(
+        kplan_client.eval1_room(args.size, args.actions), args.table,
+        k=args.k, mode=args.mode)
+    start = time.monotonic()
+    with kplan_client.PlannerClient(args.server) as client:
+        try:
+            for kind, event in client.cops(request, timeout=args.timeout):
+                ms = (time.monotonic() - start) * 1e3
+                if kind == "solution":
+                    path = " ".join("(%d,%d)" % (c.x, c.y) for c in event.cells)
+                    print("#%d  %.1f ms  reward %g  complexity %.3f bits  "
+                          "actions %s" % (event.rank, ms, event.reward,
+                                          event.complexity, event.digits))
+                    print("    %s" % " ".join(event.action_names))
+                    print("    cells %s" % path)
+                elif kind == "progress":
+                    print("... %.1f ms  %d nodes expanded, frontier %d" %
+                          (ms, event.nodes_expanded, event.frontier))
+                else:
+                    print("summary: %s, optimal reward %g, %d solutions, %d "
+                          "nodes expanded, %.1f ms on the server" % (
+                              planning_pb2.StopReason.Name(event.stop_reason),
+                              event.optimal_reward, event.progress.solutions,
+                              event.progress.nodes_expanded,
+                              event.progress.elapsed_seconds * 1e3))
+                sys.stdout.flush()
+        except grpc.RpcError as e:
+            print("cops: %s: %s" % (e.code().name, e.details()),
+                  file=sys.stderr)
+            return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,148 @@
+"""A small Python client of kplan.v1.Planner.
+
+Needs the Debian packages python3-grpcio and python3-protobuf (use the
+system interpreter, /usr/bin/python3) and stubs generated from proto/ with
+protoc and grpc_python_plugin into a directory on sys.path (PYTHONPATH); see
+README.md. The stubs are imported as the package ``kplan.v1``.
+
+    with PlannerClient("127.0.0.1:50051") as client:
+        request = cops_request(eval1_room(10, actions=4), "ctm-b4-d12", k=5)
+        stream = client.cops(request)
+        for kind, event in stream:      # "solution", "progress", "summary"
+            ...
+        stream.cancel()                 # from any thread, at any time
+
+A PlannerClient owns one channel; it may be shared by threads (gRPC
+channels and stubs are thread-safe). A CopsStream is read by one thread;
+cancel() may be called from any thread.
+"""
+
+import grpc
+
+try:
+    from kplan.v1 import automaton_pb2
+    from kplan.v1 import complexity_pb2
+    from kplan.v1 import planner_pb2
+    from kplan.v1 import planner_pb2_grpc
+    from kplan.v1 import planning_pb2
+except ImportError as e:  # pragma: no cover - a set-up error, not a bug
+    raise ImportError(
+        "kplan_client: the generated stubs (package kplan.v1) are not on "
+        "PYTHONPATH; generate them with protoc and grpc_python_plugin as "
+        "client/python/README.md shows (%s)" % e) from e
+
+__all__ = [
+    "PlannerClient", "CopsStream", "eval1_room", "cops_request",
+    "pick_table", "automaton_pb2", "complexity_pb2", "planner_pb2",
+    "planning_pb2",
+]
+
+# Number of moves -> GridActionSet (symbol order as in automaton.proto).
+_ACTION_SETS = {
+    4: automaton_pb2.GRID_ACTION_SET_FOUR,
+    5: automaton_pb2.GRID_ACTION_SET_FIVE,
+    8: automaton_pb2.GRID_ACTION_SET_EIGHT,
+    9: automaton_pb2.GRID_ACTION_SET_NINE,
+}
+
+_COPS_MODES = {
+    "paper": planning_pb2.COPS_MODE_PAPER,
+    "exact": planning_pb2.COPS_MODE_EXACT,
+}
+
+
+def eval1_room(size=10, actions=4):
+    """The paper's evaluation-1 room: size x size, start (1,1), goal
+    (size,size), horizon 2(size-1)-1, with 4, 5, 8 or 9 moves."""
+    if actions not in _ACTION_SETS:
+        raise ValueError("actions must be one of 4, 5, 8, 9, got %r" % actions)
+    return automaton_pb2.Automaton(grid=automaton_pb2.GridWorld(
+        preset=automaton_pb2.GRID_PRESET_EVAL1, size=size,
+        actions=_ACTION_SETS[actions]))
+
+
+def cops_request(automaton, table, k=10, mode="paper",
+                 progress_interval_ms=None):
+    """A CopsRequest for the k simplest optimal sequences under BDM with the
+    named CTM table (the server's defaults: recursive partition, block 12,
+    min length 2). mode is "paper" (Algorithm 1) or "exact"."""
+    if mode not in _COPS_MODES:
+        raise ValueError("mode must be paper or exact, got %r" % mode)
+    request = planning_pb2.CopsRequest(
+        automaton=automaton,
+        estimator=complexity_pb2.Estimator(
+            kind=complexity_pb2.ESTIMATOR_KIND_BDM, table=table),
+        mode=_COPS_MODES[mode],
+        budget=planning_pb2.SearchBudget(max_results=k))
+    if progress_interval_ms is not None:
+        request.progress_interval_ms = progress_interval_ms
+    return request
+
+
+def pick_table(tables, alphabet, preferred=None):
+    """The name of a table with the given alphabet from a list of TableInfo:
+    `preferred` if it is one of them, else the first by name; None if there
+    is none."""
+    names = sorted(t.name for t in tables if t.alphabet == alphabet)
+    if preferred in names:
+        return preferred
+    return names[0] if names else None
+
+
+class CopsStream:
+    """The events of one Cops call, as (kind, message) pairs: ("solution",
+    Solution), ("progress", Progress) and, last, ("summary", Summary).
+    Iterating raises grpc.RpcError when the call fails (e.g.
+    INVALID_ARGUMENT, RESOURCE_EXHAUSTED after the results sent, or
+    CANCELLED after cancel())."""
+
+    def __init__(self, call):
+        self._call = call
+
+    def __iter__(self):
+        for response in self._call:
+            kind = response.WhichOneof("event")
+            yield kind, getattr(response, kind)
+
+    def cancel(self):
+        """Cancels the call; the server stops the search."""
+        self._call.cancel()
+
+    def code(self):
+        """The call's status code once it has ended."""
+        return self._call.code()
+
+
+class PlannerClient:
+    """One channel to a kplan-server at `address` ("host:port")."""
+
+    def __init__(self, address, channel=None):
+        self.address = address
+        self._channel = channel or grpc.insecure_channel(address)
+        self.stub = planner_pb2_grpc.PlannerStub(self._channel)
+
+    def close(self):
+        self._channel.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def wait_ready(self, timeout=10.0):
+        """Blocks until the channel is connected (raises
+        grpc.FutureTimeoutError after `timeout` seconds)."""
+        grpc.channel_ready_future(self._channel).result(timeout=timeout)
+
+    def list_tables(self, timeout=10.0):
+        return list(self.stub.ListTables(
+            complexity_pb2.ListTablesRequest(), timeout=timeout).tables)
+
+    def server_info(self, timeout=10.0):
+        return self.stub.GetServerInfo(planner_pb2.GetServerInfoRequest(),
+                                       timeout=timeout)
+
+    def cops(self, request, timeout=None):
+        """Starts a Cops call; `timeout` (seconds) is its deadline."""
+        return CopsStream(self.stub.Cops(request, timeout=timeout))

@@ -1,0 +1,75 @@
+#include "server/metrics.h"
+
+#include "absl/status/status.h"
+#include "absl/strings/str_cat.h"
+
+namespace kplan::server {
+namespace {
+
+// Latency buckets from 100 us to 10 min: unary calls take microseconds,
+// searches up to minutes.
+prometheus::Histogram::BucketBoundaries LatencyBuckets() {
+  return {1e-4, 3e-4, 1e-3, 3e-3, 1e-2, 3e-2, 0.1, 0.3,
+          1,    3,    10,   30,   60,   120,  300, 600};
+}
+
+}  // namespace
+
+Metrics::Metrics()
+    : registry_(std::make_shared<prometheus::Registry>()),
+      requests_(prometheus::BuildCounter()
+                    .Name("kplan_requests_total")
+                    .Help("RPCs finished, by method and status code")
+                    .Register(*registry_)),
+      latency_(prometheus::BuildHistogram()
+                   .Name("kplan_request_duration_seconds")
+                   .Help("RPC latency, by method")
+                   .Register(*registry_)),
+      nodes_(prometheus::BuildCounter()
+                 .Name("kplan_nodes_expanded_total")
+                 .Help("Search node expansions, by method")
+                 .Register(*registry_)),
+      cache_(prometheus::BuildCounter()
+                 .Name("kplan_cache_requests_total")
+                 .Help("Shared cache lookups, by cache and hit/miss")
+                 .Register(*registry_)),
+      active_searches_(&prometheus::BuildGauge()
+                            .Name("kplan_active_searches")
+                            .Help("Cops, Plan and Scap calls in flight")
+                            .Register(*registry_)
+                            .Add({})) {}
+
+absl::Status Metrics::Serve(const std::string& host, int port) {
+  try {
+    // prometheus-cpp (civetweb) reports bind failures by throwing.
+    exposer_ =
+        std::make_unique<prometheus::Exposer>(absl::StrCat(host, ":", port));
+  } catch (const std::exception& e) {
+    return absl::UnavailableError(absl::StrCat("cannot serve metrics on ", host,
+                                               ":", port, ": ", e.what()));
+  }
+  exposer_->RegisterCollectable(registry_);
+  return absl::OkStatus();
+}
+
+int Metrics::port() const {
+  if (exposer_ == nullptr) return 0;
+  const std::vector<int> ports = exposer_->GetListeningPorts();
+  return ports.empty() ? 0 : ports[0];
+}
+
+void Metrics::RecordRequest(const std::string& method, const std::string& code,
+                            double seconds) {
+  requests_.Add({{"method", method}, {"code", code}}).Increment();
+  latency_.Add({{"method", method}}, LatencyBuckets()).Observe(seconds);
+}
+
+void Metrics::AddNodes(const std::string& method, double nodes) {
+  nodes_.Add({{"method", method}}).Increment(nodes);
+}
+
+void Metrics::RecordCache(const std::string& cache, bool hit) {
+  cache_.Add({{"cache", cache}, {"result", hit ? "hit" : "miss"}}).Increment();
+}
+
+}  // namespace kplan::server

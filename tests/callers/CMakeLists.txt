@@ -1,0 +1,75 @@
+# Callers in other languages (client/python, client/node), each tested
+# against a real kplan-server on a free loopback port. A test exits 77
+# (reported as skipped) when no alphabet-4 CTM table is available: neither
+# in the server's default directory (KPLAN_CTM_DIR, data/ctm) nor in
+# $KPLAN_SHARED_DIR/ctm.
+
+set(KPLAN_CALLERS_PYTHON /usr/bin/python3 CACHE FILEPATH
+    "Python for the Python caller: the system python3, where the Debian packages python3-grpcio and python3-protobuf install")
+
+# --- Python: stubs generated from proto/ at build time (not committed) ----
+if(TARGET protobuf::protoc)
+  set(callers_protoc $<TARGET_FILE:protobuf::protoc>)
+else()
+  find_program(callers_protoc protoc REQUIRED)
+endif()
+if(TARGET gRPC::grpc_python_plugin)
+  set(callers_python_plugin $<TARGET_FILE:gRPC::grpc_python_plugin>)
+else()
+  find_program(callers_python_plugin grpc_python_plugin REQUIRED)
+endif()
+
+set(callers_stubs ${CMAKE_CURRENT_BINARY_DIR}/python)
+set(callers_protos "")
+set(callers_stub_files "")
+foreach(name automaton complexity planning planner)
+  list(APPEND callers_protos ${KPLAN_SOURCE_DIR}/proto/kplan/v1/${name}.proto)
+  list(APPEND callers_stub_files
+    ${callers_stubs}/kplan/v1/${name}_pb2.py
+    ${callers_stubs}/kplan/v1/${name}_pb2_grpc.py)
+endforeach()
+add_custom_command(OUTPUT ${callers_stub_files}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${callers_stubs}
+  COMMAND ${callers_protoc} -I ${KPLAN_SOURCE_DIR}/proto
+          --python_out=${callers_stubs} --grpc_python_out=${callers_stubs}
+          --plugin=protoc-gen-grpc_python=${callers_python_plugin}
+          ${callers_protos}
+  DEPENDS ${callers_protos}
+  COMMENT "Generating the Python stubs of kplan.v1")
+add_custom_target(kplan_python_stubs ALL DEPENDS ${callers_stub_files})
+
+add_test(NAME python_callers
+  COMMAND ${KPLAN_CALLERS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python_callers_test.py
+          --server=$<TARGET_FILE:kplan-server>
+          --stubs=${callers_stubs}
+          --client=${KPLAN_SOURCE_DIR}/client/python
+          --project_ctm=${KPLAN_CTM_DIR}
+          --shared=${KPLAN_SHARED_DIR})
+set_tests_properties(python_callers PROPERTIES
+  SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS callers)
+
+# --- Node: @grpc/grpc-js + @grpc/proto-loader from npm ---------------------
+# The fixture runs `npm ci` in client/node unless node_modules already
+# matches package-lock.json (then it takes milliseconds).
+find_program(KPLAN_NODE node)
+find_program(KPLAN_NPM npm)
+if(NOT KPLAN_NODE OR NOT KPLAN_NPM)
+  message(WARNING "node or npm not found: the Node caller test will fail; "
+          "run tools/install-deps.sh")
+endif()
+
+add_test(NAME node_callers_npm_ci
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/npm_ci.sh ${KPLAN_SOURCE_DIR}/client/node)
+set_tests_properties(node_callers_npm_ci PROPERTIES
+  ENVIRONMENT "NPM=${KPLAN_NPM}" FIXTURES_SETUP callers_node_modules
+  TIMEOUT 600 LABELS callers)
+
+add_test(NAME node_callers
+  COMMAND ${KPLAN_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/node_callers_test.js
+          --server=$<TARGET_FILE:kplan-server>
+          --client=${KPLAN_SOURCE_DIR}/client/node
+          --project_ctm=${KPLAN_CTM_DIR}
+          --shared=${KPLAN_SHARED_DIR})
+set_tests_properties(node_callers PROPERTIES
+  FIXTURES_REQUIRED callers_node_modules
+  SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS callers)

@@ -1,0 +1,290 @@
+// The Node.js caller (client/node) against a real kplan-server.
+//
+//   node node_callers_test.js --server=BIN --client=client/node \
+//       --project_ctm=data/ctm --shared=../shared
+//
+// Starts kplan-server on a free loopback port (--port=0; the port is read
+// from its "listening on" line) with the first CTM directory that has an
+// alphabet-4 table: the project's tables, else the published ones in
+// $KPLAN_SHARED_DIR/ctm (default --shared). Without either it exits 77
+// (skipped). Then streams COPS on the paper's small room and checks the
+// events, errors and cancellation, and runs client/node/cops_example.js.
+// client/node/node_modules must be installed (npm ci; ctest's fixture
+// callers_node_modules does it).
+'use strict';
+
+const assert = require('node:assert/strict');
+const { spawn, spawnSync, execFileSync } = require('node:child_process');
+const fs = require('node:fs');
+const os = require('node:os');
+const path = require('node:path');
+const readline = require('node:readline');
+const { parseArgs } = require('node:util');
+
+const SKIP = 77;
+
+const { values: args } = parseArgs({
+  options: {
+    server: { type: 'string' },
+    client: { type: 'string' },
+    project_ctm: { type: 'string' },
+    shared: { type: 'string' },
+  },
+});
+for (const name of ['server', 'client', 'project_ctm', 'shared']) {
+  if (!args[name]) {
+    console.error(`node_callers_test: --${name} is required`);
+    process.exit(2);
+  }
+}
+
+let kc;
+try {
+  kc = require(path.resolve(args.client, 'kplan_client.js'));
+} catch (e) {
+  console.error(`node_callers_test: cannot load the Node client (${e.message}); ` +
+      `run "npm ci" in ${args.client}`);
+  process.exit(1);
+}
+const { grpc } = kc;
+
+// Flags for servers that have them: the metrics endpoint, when the server
+// has one, is turned off so that servers started at once do not compete for
+// its fixed default port.
+function extraFlags(binary) {
+  const help = spawnSync(binary, ['--helpfull'], { encoding: 'utf8', timeout: 30000 });
+  return (help.stdout || '').includes('--metrics_port') ? ['--metrics_port=-1'] : [];
+}
+
+// kplan-server on 127.0.0.1 with a free port; logs to a temp file.
+class ServerProcess {
+  static start(binary, ctmDir) {
+    const logPath = path.join(fs.mkdtempSync(path.join(os.tmpdir(), 'kplan-server-')), 'log');
+    const logFd = fs.openSync(logPath, 'w');
+    const proc = spawn(binary, ['--host=127.0.0.1', '--port=0', `--ctm_dir=${ctmDir}`,
+      '--log_level=info', '--drain_seconds=1', ...extraFlags(binary)],
+    { stdio: ['ignore', 'pipe', logFd] });
+    fs.closeSync(logFd);
+    const server = new ServerProcess(proc, logPath);
+    // The server prints "kplan-server listening on HOST:PORT" once it
+    // serves (tables are loaded before that); other lines may precede it.
+    return new Promise((resolve, reject) => {
+      const fail = (why) => {
+        clearTimeout(timer);
+        const log = server.logText();
+        server.stop().then(() => reject(new Error(
+            `kplan-server did not start (${why}); log:\n${log}`)));
+      };
+      const timer = setTimeout(() => fail('no "listening on" line in 120 s'), 120000);
+      const lines = readline.createInterface({ input: proc.stdout });
+      lines.on('line', (line) => {
+        const match = /^kplan-server listening on (\S+:\d+)$/.exec(line.trim());
+        if (match && !server.address) {
+          clearTimeout(timer);
+          server.address = match[1];
+          resolve(server);
+        }
+      });
+      proc.once('exit', (code, signal) => {
+        if (!server.address) fail(`it exited with ${signal ?? code}`);
+      });
+      proc.once('error', (e) => fail(e.message));
+    });
+  }
+
+  constructor(proc, logPath) {
+    this.proc = proc;
+    this.logPath = logPath;
+    this.address = null;
+  }
+
+  logText() {
+    return fs.readFileSync(this.logPath, 'utf8');
+  }
+
+  stop() {
+    return new Promise((resolve) => {
+      const done = () => {
+        clearTimeout(killTimer);
+        fs.rmSync(path.dirname(this.logPath), { recursive: true, force: true });
+        resolve();
+      };
+      const killTimer = setTimeout(() => this.proc.kill('SIGKILL'), 15000);
+      if (this.proc.exitCode !== null || this.proc.signalCode !== null) {
+        done();
+        return;
+      }
+      this.proc.once('exit', done);
+      this.proc.kill('SIGTERM');
+    });
+  }
+}
+
+function hasTableFiles(dir) {
+  try {
+    return fs.readdirSync(dir).some((n) => n.endsWith('.kctm') || n.endsWith('.tsv'));
+  } catch {
+    return false;
+  }
+}
+
+// { server, table } for the first candidate directory serving an alphabet-4
+// table, or { reasons } if none does.
+async function startServerWithAlphabet4Table() {
+  const shared = process.env.KPLAN_SHARED_DIR || args.shared;
+  const reasons = [];
+  for (const dir of [args.project_ctm, path.join(shared, 'ctm')]) {
+    if (!hasTableFiles(dir)) {
+      reasons.push(`${dir} has no tables`);
+      continue;
+    }
+    const server = await ServerProcess.start(args.server, dir);
+    const client = new kc.PlannerClient(server.address);
+    const table = kc.pickTable(await client.listTables(), 4, 'ctm-b4-d12');
+    client.close();
+    if (table) return { server, table };
+    await server.stop();
+    reasons.push(`${dir} has no alphabet-4 table`);
+  }
+  return { reasons: reasons.join('; ') };
+}
+
+async function collect(call) {
+  const events = [];
+  for await (const response of call) events.push(response);
+  return events;
+}
+
+async function rejects(promise) {
+  try {
+    await promise;
+  } catch (e) {
+    return e;
+  }
+  assert.fail('the call succeeded');
+}
+
+const tests = [];
+const test = (name, fn) => tests.push({ name, fn });
+
+test('streams COPS on the small room', async ({ client, table }) => {
+  const k = 5;
+  const events = await collect(client.cops(kc.copsRequest(kc.eval1Room(10, 4), table, { k }), 60));
+  const kinds = events.map((e) => e.event);
+  assert.ok(kinds.includes('solution'));
+  assert.equal(kinds.at(-1), 'summary');
+  assert.equal(kinds.filter((kind) => kind === 'summary').length, 1);
+  assert.ok(kinds.indexOf('solution') < kinds.indexOf('summary'));
+
+  const summary = events.at(-1).summary;
+  const solutions = events.filter((e) => e.event === 'solution').map((e) => e.solution);
+  assert.equal(summary.stopReason, 'STOP_REASON_FOUND_K');
+  assert.equal(summary.progress.solutions, k);
+  // EVAL1(10): horizon 2(10-1)-1 = 17, so T + 1 = 18 actions.
+  const horizon = summary.grid.horizon;
+  assert.equal(horizon, 17);
+  assert.equal(summary.optimalReward, 1);
+  assert.deepEqual(solutions.map((s) => s.rank), [1, 2, 3, 4, 5]);
+  assert.equal(new Set(solutions.map((s) => s.digits)).size, k);
+  for (const s of solutions) {
+    assert.equal(s.actions.length, horizon + 1);
+    assert.equal(s.actionNames.length, horizon + 1);
+    assert.equal(s.digits, s.actions.join(''));
+    assert.equal(s.states.length, horizon + 2);
+    assert.deepEqual(s.cells[0], { x: 1, y: 1 });
+    assert.deepEqual(s.cells.at(-1), { x: 10, y: 10 });
+    assert.ok(Math.abs(s.reward - summary.optimalReward) < 1e-9, `reward ${s.reward}`);
+    assert.ok(s.elapsedSeconds <= summary.progress.elapsedSeconds);
+  }
+
+  // Each solution's complexity is the BDM the unary RPC computes.
+  const estimate = await client.estimateComplexity(
+      { estimator: { table }, sequences: solutions.map((s) => s.digits) }, 30);
+  solutions.forEach((s, i) => {
+    const value = estimate.results[i].value;
+    assert.ok(Math.abs(s.complexity - value) <= 1e-9 * Math.abs(value),
+        `${s.digits}: ${s.complexity} vs ${value}`);
+  });
+});
+
+test('exact mode is sorted by complexity', async ({ client, table }) => {
+  const events = await collect(client.cops(
+      kc.copsRequest(kc.eval1Room(10, 4), table, { k: 8, mode: 'exact' }), 60));
+  const complexities = events.filter((e) => e.event === 'solution')
+      .map((e) => e.solution.complexity);
+  assert.equal(complexities.length, 8);
+  assert.deepEqual(complexities, [...complexities].sort((a, b) => a - b));
+});
+
+test('an unknown table is INVALID_ARGUMENT', async ({ client }) => {
+  const err = await rejects(collect(client.cops(
+      kc.copsRequest(kc.eval1Room(10, 4), 'no-such-table', { k: 3 }), 30)));
+  assert.equal(err.code, grpc.status.INVALID_ARGUMENT, err.message);
+  assert.match(err.details, /estimator\.table/);
+  assert.match(err.details, /no-such-table/);
+});
+
+test('cancel mid-stream', async ({ client, table, server }) => {
+  // EVAL1(12) has C(22,11) optimal sequences: far more than flow control
+  // lets the server send before the client reads them.
+  const call = client.cops(kc.copsRequest(kc.eval1Room(12, 4), table, { k: 100000 }), 60);
+  let received = 0;
+  const err = await rejects((async () => {
+    for await (const response of call) {
+      assert.notEqual(response.event, 'summary');
+      if (response.event === 'solution' && ++received === 3) call.cancel();
+    }
+  })());
+  assert.equal(err.code, grpc.status.CANCELLED, err.message);
+  assert.ok(received >= 3 && received < 100000, `received ${received}`);
+  // The server saw the cancellation and stopped the search: its request log
+  // line for the call says so.
+  const deadline = Date.now() + 10000;
+  while (!/method=Cops .*code=CANCELLED/.test(server.logText())) {
+    assert.ok(Date.now() < deadline, `no cancelled Cops line in the server log:\n${server.logText()}`);
+    await new Promise((r) => setTimeout(r, 50));
+  }
+});
+
+test('the example prints solutions as they arrive', async ({ table, server }) => {
+  const stdout = execFileSync(process.execPath, [path.join(args.client, 'cops_example.js'),
+    `--server=${server.address}`, `--table=${table}`, '--k=3'],
+  { encoding: 'utf8', timeout: 120000 });
+  const lines = stdout.trim().split('\n');
+  assert.deepEqual(lines.filter((l) => l.startsWith('#')).map((l) => l.split(' ')[0]),
+      ['#1', '#2', '#3']);
+  assert.ok(lines.at(-1).startsWith('summary: STOP_REASON_FOUND_K'), stdout);
+});
+
+async function main() {
+  const { server, table, reasons } = await startServerWithAlphabet4Table();
+  if (!server) {
+    console.log(`SKIPPED: no alphabet-4 CTM table (${reasons}); add one to data/ctm or ` +
+        'set KPLAN_SHARED_DIR to a folder with ctm/ctm-b4-d12.tsv');
+    return SKIP;
+  }
+  console.log(`kplan-server at ${server.address}, table ${table}`);
+  const client = new kc.PlannerClient(server.address);
+  let failed = 0;
+  try {
+    for (const [i, { name, fn }] of tests.entries()) {
+      try {
+        await fn({ client, table, server });
+        console.log(`ok ${i + 1} - ${name}`);
+      } catch (e) {
+        failed++;
+        console.log(`not ok ${i + 1} - ${name}\n${e.stack}`);
+      }
+    }
+  } finally {
+    client.close();
+    await server.stop();
+  }
+  console.log(`${tests.length - failed} of ${tests.length} passed`);
+  return failed === 0 ? 0 : 1;
+}
+
+main().then((code) => { process.exitCode = code; }, (e) => {
+  console.error(e.stack);
+  process.exitCode = 1;
+});

@@ -1,0 +1,276 @@
+"""The Python caller (client/python) against a real kplan-server.
+
+    /usr/bin/python3 python_callers_test.py --server=BIN --stubs=DIR \\
+        --client=client/python --project_ctm=data/ctm --shared=../shared
+
+Starts kplan-server on a free loopback port (--port=0; the port is read from
+its "listening on" line) with the first CTM directory that has an
+alphabet-4 table: the project's tables, else the published ones in
+$KPLAN_SHARED_DIR/ctm (default --shared). Without either it exits 77
+(skipped). Then streams COPS on the paper's small room and checks the
+events, errors and cancellation, and runs client/python/cops_example.py.
+"""
+
+import argparse
+import math
+import os
+import re
+import select
+import subprocess
+import sys
+import tempfile
+import time
+import unittest
+
+SKIP = 77
+ARGS = None
+SERVER = None  # the ServerProcess all tests share
+TABLE = None   # the alphabet-4 table it serves
+
+
+class ServerProcess:
+    """kplan-server on 127.0.0.1 with a free port; logs to a temp file."""
+
+    def __init__(self, binary, ctm_dir):
+        self.log = tempfile.NamedTemporaryFile(
+            mode="w+", prefix="kplan-server-", suffix=".log", delete=False)
+        self.proc = subprocess.Popen(
+            [binary, "--host=127.0.0.1", "--port=0", "--ctm_dir=" + ctm_dir,
+             "--log_level=info", "--drain_seconds=1"] + extra_flags(binary),
+            stdout=subprocess.PIPE, stderr=self.log)
+        # The server prints "kplan-server listening on HOST:PORT" once it
+        # serves (tables are loaded before that); other lines may precede it.
+        # Read the pipe unbuffered, so that select() sees every byte.
+        fd = self.proc.stdout.fileno()
+        deadline = time.monotonic() + 120
+        pending = b""
+        self.address = None
+        while self.address is None:
+            if b"\n" not in pending:
+                left = deadline - time.monotonic()
+                ready, _, _ = select.select([fd], [], [], max(left, 0))
+                chunk = os.read(fd, 4096) if ready else b""
+                if not chunk:  # timed out, or the server exited
+                    log = self.log_text()
+                    self.stop()
+                    raise RuntimeError(
+                        "kplan-server did not start (stdout %r); log:\n%s"
+                        % (pending, log))
+                pending += chunk
+                continue
+            line, pending = pending.split(b"\n", 1)
+            match = re.match(r"kplan-server listening on (\S+:\d+)$",
+                             line.decode(errors="replace").strip())
+            if match:
+                self.address = match.group(1)
+
+    def log_text(self):
+        with open(self.log.name) as f:
+            return f.read()
+
+    def stop(self):
+        if self.proc.poll() is None:
+            self.proc.terminate()
+            try:
+                self.proc.wait(timeout=15)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+                self.proc.wait()
+        self.proc.stdout.close()
+        self.log.close()
+        os.unlink(self.log.name)
+
+
+def extra_flags(binary):
+    """Flags for servers that have them: the metrics endpoint, when the
+    server has one, is turned off so that servers started at once do not
+    compete for its fixed default port."""
+    helpfull = subprocess.run([binary, "--helpfull"], capture_output=True,
+                              text=True, timeout=30).stdout
+    return ["--metrics_port=-1"] if "--metrics_port" in helpfull else []
+
+
+def has_table_files(path):
+    return os.path.isdir(path) and any(
+        name.endswith((".kctm", ".tsv")) for name in os.listdir(path))
+
+
+def start_server_with_alphabet4_table():
+    """(server, table) for the first candidate directory serving an
+    alphabet-4 table, or (None, reasons) if none does."""
+    shared = os.environ.get("KPLAN_SHARED_DIR") or ARGS.shared
+    candidates = [ARGS.project_ctm, os.path.join(shared, "ctm")]
+    reasons = []
+    for ctm_dir in candidates:
+        if not has_table_files(ctm_dir):
+            reasons.append("%s has no tables" % ctm_dir)
+            continue
+        server = ServerProcess(ARGS.server, ctm_dir)
+        with kplan_client.PlannerClient(server.address) as client:
+            table = kplan_client.pick_table(client.list_tables(), 4,
+                                            preferred="ctm-b4-d12")
+        if table:
+            return server, table
+        server.stop()
+        reasons.append("%s has no alphabet-4 table" % ctm_dir)
+    return None, "; ".join(reasons)
+
+
+def collect(stream):
+    """All (kind, message) events of a stream, in arrival order."""
+    return [(kind, event) for kind, event in stream]
+
+
+class PythonCallerTest(unittest.TestCase):
+
+    def setUp(self):
+        self.client = kplan_client.PlannerClient(SERVER.address)
+
+    def tearDown(self):
+        self.client.close()
+
+    def test_streams_cops_on_the_small_room(self):
+        k = 5
+        request = kplan_client.cops_request(
+            kplan_client.eval1_room(10, actions=4), TABLE, k=k)
+        events = collect(self.client.cops(request, timeout=60))
+        kinds = [kind for kind, _ in events]
+        self.assertIn("solution", kinds)
+        self.assertEqual(kinds[-1], "summary")
+        self.assertEqual(kinds.count("summary"), 1)
+        self.assertLess(kinds.index("solution"), kinds.index("summary"))
+
+        summary = events[-1][1]
+        solutions = [e for kind, e in events if kind == "solution"]
+        pb = kplan_client.planning_pb2
+        self.assertEqual(pb.StopReason.Name(summary.stop_reason),
+                         "STOP_REASON_FOUND_K")
+        self.assertEqual(summary.progress.solutions, k)
+        # EVAL1(10): horizon 2(10-1)-1 = 17, so T + 1 = 18 actions.
+        horizon = summary.grid.horizon
+        self.assertEqual(horizon, 17)
+        self.assertEqual(summary.optimal_reward, 1.0)
+        self.assertEqual([s.rank for s in solutions], list(range(1, k + 1)))
+        self.assertEqual(len({s.digits for s in solutions}), k)
+        for s in solutions:
+            self.assertEqual(len(s.actions), horizon + 1)
+            self.assertEqual(len(s.action_names), horizon + 1)
+            self.assertEqual(s.digits, "".join(str(a) for a in s.actions))
+            self.assertEqual(len(s.states), horizon + 2)
+            self.assertEqual((s.cells[0].x, s.cells[0].y), (1, 1))
+            self.assertEqual((s.cells[-1].x, s.cells[-1].y), (10, 10))
+            self.assertTrue(math.isclose(s.reward, summary.optimal_reward))
+            self.assertLessEqual(s.elapsed_seconds,
+                                 summary.progress.elapsed_seconds)
+
+        # Each solution's complexity is the BDM the unary RPC computes.
+        cx = kplan_client.complexity_pb2
+        estimate = self.client.stub.EstimateComplexity(
+            cx.EstimateComplexityRequest(
+                estimator=cx.Estimator(table=TABLE),
+                sequences=[s.digits for s in solutions]), timeout=30)
+        for s, r in zip(solutions, estimate.results):
+            self.assertTrue(math.isclose(s.complexity, r.value, rel_tol=1e-9),
+                            (s.digits, s.complexity, r.value))
+
+    def test_exact_mode_is_sorted_by_complexity(self):
+        request = kplan_client.cops_request(
+            kplan_client.eval1_room(10, actions=4), TABLE, k=8, mode="exact")
+        events = collect(self.client.cops(request, timeout=60))
+        complexities = [e.complexity for kind, e in events if kind == "solution"]
+        self.assertEqual(len(complexities), 8)
+        self.assertEqual(complexities, sorted(complexities))
+
+    def test_unknown_table_is_invalid_argument(self):
+        request = kplan_client.cops_request(
+            kplan_client.eval1_room(10, actions=4), "no-such-table", k=3)
+        with self.assertRaises(grpc.RpcError) as raised:
+            collect(self.client.cops(request, timeout=30))
+        self.assertEqual(raised.exception.code(),
+                         grpc.StatusCode.INVALID_ARGUMENT)
+        self.assertIn("estimator.table", raised.exception.details())
+        self.assertIn("no-such-table", raised.exception.details())
+
+    def test_cancel_mid_stream(self):
+        # EVAL1(12) has C(22,11) optimal sequences: far more than flow
+        # control lets the server send before the client reads them.
+        request = kplan_client.cops_request(
+            kplan_client.eval1_room(12, actions=4), TABLE, k=100000)
+        stream = self.client.cops(request, timeout=60)
+        received = 0
+        with self.assertRaises(grpc.RpcError) as raised:
+            for kind, _ in stream:
+                self.assertNotEqual(kind, "summary")
+                if kind == "solution":
+                    received += 1
+                    if received == 3:
+                        stream.cancel()
+        self.assertEqual(raised.exception.code(), grpc.StatusCode.CANCELLED)
+        self.assertEqual(received, 3)
+        # The server saw the cancellation and stopped the search: its
+        # request log line for the call says so.
+        deadline = time.monotonic() + 10
+        pattern = re.compile(r"method=Cops .*code=CANCELLED")
+        while not pattern.search(SERVER.log_text()):
+            self.assertLess(time.monotonic(), deadline,
+                            "no cancelled Cops line in the server log:\n"
+                            + SERVER.log_text())
+            time.sleep(0.05)
+
+    def test_example_prints_solutions_as_they_arrive(self):
+        env = dict(os.environ, PYTHONPATH=os.pathsep.join(
+            [ARGS.stubs, ARGS.client]))
+        run = subprocess.run(
+            [sys.executable, os.path.join(ARGS.client, "cops_example.py"),
+             "--server=" + SERVER.address, "--table=" + TABLE, "--k=3"],
+            env=env, capture_output=True, text=True, timeout=120)
+        self.assertEqual(run.returncode, 0, run.stderr)
+        lines = run.stdout.splitlines()
+        ranks = [l.split()[0] for l in lines if l.startswith("#")]
+        self.assertEqual(ranks, ["#1", "#2", "#3"])
+        self.assertTrue(lines[-1].startswith("summary: STOP_REASON_FOUND_K"),
+                        run.stdout)
+
+
+def main():
+    global ARGS, SERVER, TABLE, grpc, kplan_client
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--server", required=True, help="kplan-server binary")
+    parser.add_argument("--stubs", required=True,
+                        help="directory with the generated kplan/v1 stubs")
+    parser.add_argument("--client", required=True, help="client/python")
+    parser.add_argument("--project_ctm", required=True,
+                        help="the project's CTM directory (data/ctm)")
+    parser.add_argument("--shared", required=True,
+                        help="default of KPLAN_SHARED_DIR")
+    ARGS, rest = parser.parse_known_args()
+    # Leave no __pycache__ in the source tree.
+    sys.dont_write_bytecode = True
+    os.environ["PYTHONDONTWRITEBYTECODE"] = "1"
+    sys.path[:0] = [ARGS.stubs, ARGS.client]
+    try:
+        import grpc
+        import kplan_client
+    except ImportError as e:
+        print("python_callers_test: %s\n(the runtime: python3-grpcio and "
+              "python3-protobuf from tools/install-deps.sh, run with "
+              "/usr/bin/python3; the stubs: the build target "
+              "kplan_python_stubs)" % e, file=sys.stderr)
+        return 1
+
+    SERVER, TABLE = start_server_with_alphabet4_table()
+    if SERVER is None:
+        print("SKIPPED: no alphabet-4 CTM table (%s); add one to data/ctm or "
+              "set KPLAN_SHARED_DIR to a folder with ctm/ctm-b4-d12.tsv"
+              % TABLE)
+        return SKIP
+    print("kplan-server at %s, table %s" % (SERVER.address, TABLE))
+    try:
+        result = unittest.main(argv=[sys.argv[0], "-v"] + rest, exit=False)
+    finally:
+        SERVER.stop()
+    return 0 if result.result.wasSuccessful() else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,380 @@
+// SolveOptimal, Cops, Plan and Scap against a real kplan-server over
+// loopback, through the generated stub.
+#include <cmath>
+#include <set>
+#include <thread>
+
+#include "absl/strings/str_cat.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "support/http_get.h"
+#include "test_server.h"
+
+namespace kplan {
+namespace {
+
+using ::testing::HasSubstr;
+
+v1::Automaton Room(int n,
+                   v1::GridActionSet actions = v1::GRID_ACTION_SET_FOUR) {
+  v1::Automaton a;
+  a.mutable_grid()->set_preset(v1::GRID_PRESET_EVAL1);
+  a.mutable_grid()->set_size(n);
+  a.mutable_grid()->set_actions(actions);
+  return a;
+}
+
+v1::Estimator Bdm(int block = 8) {
+  v1::Estimator e;
+  e.set_table("syn-b4");
+  e.set_block(block);
+  return e;
+}
+
+struct CopsRun {
+  std::vector<v1::Solution> solutions;
+  std::vector<v1::Progress> progress;
+  v1::Summary summary;
+  int summaries = 0;
+  bool summary_last = false;
+  grpc::Status status;
+};
+
+class PlanningRpcTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    server_ = new testing::TestServer(
+        {"--max_nodes=50000000", "--max_concurrent_searches=4"});
+  }
+  static void TearDownTestSuite() { delete server_; }
+  void SetUp() override { ASSERT_TRUE(server_->ok()); }
+
+  CopsRun Cops(const v1::CopsRequest& request, int timeout_ms = 60000) {
+    grpc::ClientContext context;
+    context.set_deadline(std::chrono::system_clock::now() +
+                         std::chrono::milliseconds(timeout_ms));
+    auto reader = server_->stub().Cops(&context, request);
+    CopsRun run;
+    v1::CopsResponse event;
+    while (reader->Read(&event)) {
+      run.summary_last = false;
+      if (event.has_solution()) run.solutions.push_back(event.solution());
+      if (event.has_progress()) run.progress.push_back(event.progress());
+      if (event.has_summary()) {
+        run.summary = event.summary();
+        ++run.summaries;
+        run.summary_last = true;
+      }
+    }
+    run.status = reader->Finish();
+    return run;
+  }
+
+  double Complexity(const std::string& digits, const v1::Estimator& e) {
+    v1::EstimateComplexityRequest request;
+    *request.mutable_estimator() = e;
+    request.add_sequences(digits);
+    v1::EstimateComplexityResponse response;
+    grpc::ClientContext context;
+    EXPECT_TRUE(
+        server_->stub().EstimateComplexity(&context, request, &response).ok());
+    return response.results(0).value();
+  }
+
+  std::string Metrics() {
+    return testing::HttpGet(server_->process().metrics_port(), "/metrics");
+  }
+
+  static testing::TestServer* server_;
+};
+
+testing::TestServer* PlanningRpcTest::server_ = nullptr;
+
+TEST_F(PlanningRpcTest, SolveOptimalValuesAndCounts) {
+  v1::SolveOptimalRequest request;
+  *request.mutable_automaton() = Room(5);
+  request.set_include_values(true);
+  request.set_include_optimal_actions(true);
+  v1::SolveOptimalResponse response;
+  grpc::ClientContext context;
+  ASSERT_TRUE(server_->stub().SolveOptimal(&context, request, &response).ok());
+  EXPECT_EQ(response.value(), 1);
+  EXPECT_EQ(response.start_state(), 0);
+  EXPECT_EQ(response.optimal_sequences(), 70u);  // C(8, 4) monotone paths
+  EXPECT_EQ(response.values_size(), 25);
+  EXPECT_EQ(response.optimal_actions_size(), 8 * 25);
+  // From (1,1) at t = 0 only right (0) and down (1) are optimal.
+  EXPECT_EQ(response.optimal_actions(0), 0b0011u);
+  EXPECT_EQ(response.grid().width(), 5);
+  EXPECT_EQ(response.grid().goals(0).x(), 5);
+}
+
+TEST_F(PlanningRpcTest, CopsStreamsRankedOptimalSequencesThenSummary) {
+  v1::CopsRequest request;
+  *request.mutable_automaton() = Room(6);
+  *request.mutable_estimator() = Bdm();
+  request.mutable_budget()->set_max_results(12);
+  CopsRun run = Cops(request);
+  ASSERT_TRUE(run.status.ok()) << run.status.error_message();
+  ASSERT_EQ(run.solutions.size(), 12u);
+  EXPECT_EQ(run.summaries, 1);
+  EXPECT_TRUE(run.summary_last);
+  EXPECT_EQ(run.summary.stop_reason(), v1::STOP_REASON_FOUND_K);
+  EXPECT_EQ(run.summary.optimal_reward(), 1);
+  EXPECT_GT(run.summary.bytes_per_node(), 0);
+  std::set<std::string> distinct;
+  for (size_t i = 0; i < run.solutions.size(); ++i) {
+    const v1::Solution& s = run.solutions[i];
+    EXPECT_EQ(s.rank(), static_cast<int64_t>(i) + 1);
+    ASSERT_EQ(s.actions_size(), 10);  // T = 2(6-1)-1 = 9
+    EXPECT_EQ(s.states_size(), 11);
+    EXPECT_EQ(s.cells_size(), 11);
+    EXPECT_EQ(s.reward(), 1);
+    EXPECT_EQ(s.cells(10).x(), 6);
+    EXPECT_EQ(s.cells(10).y(), 6);
+    // The reported complexity is the estimator's value of the sequence.
+    EXPECT_NEAR(s.complexity(), Complexity(s.digits(), request.estimator()),
+                1e-9);
+    distinct.insert(s.digits());
+  }
+  EXPECT_EQ(distinct.size(), 12u);
+}
+
+TEST_F(PlanningRpcTest, CopsExactModeIsSortedByComplexity) {
+  v1::CopsRequest request;
+  *request.mutable_automaton() = Room(7);
+  *request.mutable_estimator() = Bdm();
+  request.set_mode(v1::COPS_MODE_EXACT);
+  request.mutable_budget()->set_max_results(40);
+  CopsRun run = Cops(request);
+  ASSERT_TRUE(run.status.ok()) << run.status.error_message();
+  ASSERT_EQ(run.solutions.size(), 40u);
+  for (size_t i = 1; i < run.solutions.size(); ++i) {
+    EXPECT_LE(run.solutions[i - 1].complexity(),
+              run.solutions[i].complexity() + 1e-9);
+  }
+}
+
+TEST_F(PlanningRpcTest, FirstSolutionArrivesBeforeTheSearchEnds) {
+  // 705,432 optimal sequences in the 12x12 room: far more than one message
+  // window; cancelling after the first solution must find the search alive.
+  v1::CopsRequest request;
+  *request.mutable_automaton() = Room(12);
+  *request.mutable_estimator() = Bdm();
+  request.set_mode(v1::COPS_MODE_EXACT);
+  request.mutable_budget()->set_max_results(100000);
+  grpc::ClientContext context;
+  auto reader = server_->stub().Cops(&context, request);
+  v1::CopsResponse event;
+  bool got_solution = false;
+  while (reader->Read(&event)) {
+    ASSERT_FALSE(event.has_summary()) << "the search ended first";
+    if (event.has_solution()) {
+      got_solution = true;
+      break;
+    }
+  }
+  ASSERT_TRUE(got_solution);
+  context.TryCancel();
+  while (reader->Read(&event)) {
+  }
+  EXPECT_EQ(reader->Finish().error_code(), grpc::StatusCode::CANCELLED);
+}
+
+TEST_F(PlanningRpcTest, DeadlineStopsTheSearch) {
+  v1::CopsRequest request;
+  *request.mutable_automaton() = Room(12);
+  *request.mutable_estimator() = Bdm();
+  request.set_mode(v1::COPS_MODE_EXACT);
+  request.mutable_budget()->set_max_results(100000);
+  CopsRun run = Cops(request, /*timeout_ms=*/300);
+  EXPECT_EQ(run.status.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
+  EXPECT_LT(run.solutions.size(), 100000u);
+}
+
+TEST_F(PlanningRpcTest, NodeBudgetEndsWithResourceExhaustedAfterResults) {
+  v1::CopsRequest request;
+  *request.mutable_automaton() = Room(12);
+  *request.mutable_estimator() = Bdm();
+  request.mutable_budget()->set_max_results(100000);
+  request.mutable_budget()->set_max_nodes(200000);
+  request.set_progress_interval_ms(10);
+  CopsRun run = Cops(request);
+  EXPECT_EQ(run.status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_THAT(run.status.error_message(), HasSubstr("budget.max_nodes"));
+  EXPECT_FALSE(run.solutions.empty());
+  EXPECT_EQ(run.summary.stop_reason(), v1::STOP_REASON_NODE_LIMIT);
+  EXPECT_LE(run.summary.progress().nodes_expanded(), 200000 + 1024);
+  EXPECT_EQ(run.summary.progress().solutions(),
+            static_cast<int64_t>(run.solutions.size()));
+}
+
+TEST_F(PlanningRpcTest, PlanOrdersByObjective) {
+  v1::PlanRequest request;
+  *request.mutable_automaton() = Room(5);
+  *request.mutable_estimator() = Bdm();
+  request.set_beta(0.02);
+  request.mutable_budget()->set_max_results(25);
+  grpc::ClientContext context;
+  auto reader = server_->stub().Plan(&context, request);
+  v1::PlanResponse event;
+  std::vector<v1::Solution> found;
+  while (reader->Read(&event)) {
+    if (event.has_solution()) found.push_back(event.solution());
+  }
+  ASSERT_TRUE(reader->Finish().ok());
+  ASSERT_EQ(found.size(), 25u);
+  for (size_t i = 0; i < found.size(); ++i) {
+    EXPECT_NEAR(found[i].objective(),
+                found[i].reward() - 0.02 * found[i].complexity(), 1e-9);
+    if (i > 0) EXPECT_GE(found[i - 1].objective(), found[i].objective() - 1e-9);
+  }
+}
+
+TEST_F(PlanningRpcTest, ScapWithoutLimitsEqualsDynamicProgramming) {
+  // A 5-action room needs a table of >= 5 symbols: an inline 2-action
+  // chain instead, with the alphabet-2 table.
+  v1::ScapRequest request;
+  v1::InlineAutomaton* m = request.mutable_automaton()->mutable_inline_();
+  m->set_num_states(4);
+  m->add_action_names("stay");
+  m->add_action_names("next");
+  m->set_horizon(11);
+  v1::NextLayer* next = m->add_next();
+  v1::RewardLayer* reward = m->add_reward();
+  for (int s = 0; s < 4; ++s) {
+    next->add_states(s);
+    next->add_states((s + 1) % 4);
+    reward->add_values(s == 3 ? 1 : 0);
+    reward->add_values(0);
+  }
+  request.mutable_estimator()->set_table("syn-b2");
+  request.mutable_estimator()->set_block(6);
+  request.set_stage_length(6);
+  request.mutable_hard()->add_limits(INFINITY);
+  request.set_include_values(true);
+  request.add_start_states(0);
+  grpc::ClientContext context;
+  auto reader = server_->stub().Scap(&context, request);
+  v1::ScapResponse event;
+  v1::ScapResult result;
+  int progress = 0;
+  while (reader->Read(&event)) {
+    if (event.has_progress()) ++progress;
+    if (event.has_result()) result = event.result();
+  }
+  ASSERT_TRUE(reader->Finish().ok());
+  EXPECT_EQ(progress, 2);  // one per stage
+  ASSERT_EQ(result.stage_lengths_size(), 2);
+  EXPECT_EQ(result.admissible_sequences(0), 64);  // all of 2^6
+
+  v1::SolveOptimalRequest dp;
+  *dp.mutable_automaton() = request.automaton();
+  dp.set_include_values(true);
+  v1::SolveOptimalResponse optimal;
+  grpc::ClientContext c2;
+  ASSERT_TRUE(server_->stub().SolveOptimal(&c2, dp, &optimal).ok());
+  ASSERT_EQ(result.values_size(), 4);
+  for (int s = 0; s < 4; ++s) EXPECT_EQ(result.values(s), optimal.values(s));
+  ASSERT_EQ(result.plans_size(), 1);
+  EXPECT_TRUE(result.plans(0).feasible());
+  EXPECT_EQ(result.plans(0).reward(), optimal.value());
+  EXPECT_EQ(result.plans(0).actions_size(), 12);
+  EXPECT_EQ(result.plans(0).stage_complexity_size(), 2);
+}
+
+TEST_F(PlanningRpcTest, ScapHardLimitsShrinkTheAdmissibleSets) {
+  v1::ScapRequest request;
+  v1::GridWorld* g = request.mutable_automaton()->mutable_grid();
+  g->set_size(8);
+  g->set_actions(v1::GRID_ACTION_SET_FOUR);
+  g->add_goals()->set_x(8);
+  g->mutable_goals(0)->set_y(8);
+  g->set_horizon(15);
+  *request.mutable_estimator() = Bdm();
+  request.set_stage_length(8);
+  request.add_start_states(0);
+  request.mutable_hard()->add_limits(INFINITY);
+  auto run = [&](const v1::ScapRequest& r, v1::ScapResult* result) {
+    grpc::ClientContext context;
+    auto reader = server_->stub().Scap(&context, r);
+    v1::ScapResponse event;
+    while (reader->Read(&event)) {
+      if (event.has_result()) *result = event.result();
+    }
+    return reader->Finish();
+  };
+  v1::ScapResult all, tight;
+  ASSERT_TRUE(run(request, &all).ok());
+  EXPECT_EQ(all.admissible_sequences(0), 65536);  // 4^8
+  // The least complex class of length 8: the constant sequences.
+  request.mutable_hard()->set_limits(0, 0);
+  grpc::Status zero = run(request, &tight);
+  ASSERT_TRUE(zero.ok()) << zero.error_message();
+  EXPECT_EQ(tight.admissible_sequences(0), 0);
+  EXPECT_FALSE(tight.plans(0).feasible());
+}
+
+TEST_F(PlanningRpcTest, ConcurrentIdenticalScapComputeTheSetsOnce) {
+  v1::ScapRequest request;
+  v1::GridWorld* g = request.mutable_automaton()->mutable_grid();
+  g->set_size(9);
+  g->set_actions(v1::GRID_ACTION_SET_FOUR);
+  g->add_goals()->set_x(5);
+  g->mutable_goals(0)->set_y(5);
+  g->set_horizon(15);
+  *request.mutable_estimator() = Bdm(7);  // a key no other test uses
+  request.set_stage_length(7);
+  request.mutable_hard()->add_limits(30);
+  const std::string before = Metrics();
+  ASSERT_FALSE(before.empty()) << "no metrics endpoint";
+  auto count = [](const std::string& m, const char* cache, const char* r) {
+    const double v = testing::MetricValue(
+        m, absl::StrCat("kplan_cache_requests_total{cache=\"", cache,
+                        "\",result=\"", r, "\"}"));
+    return v < 0 ? 0 : v;
+  };
+  std::vector<std::thread> threads;
+  std::atomic<int> ok{0};
+  for (int i = 0; i < 2; ++i) {
+    threads.emplace_back([&] {
+      grpc::ClientContext context;
+      auto reader = server_->stub().Scap(&context, request);
+      v1::ScapResponse event;
+      while (reader->Read(&event)) {
+      }
+      if (reader->Finish().ok()) ++ok;
+    });
+  }
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(ok, 2);
+  const std::string after = Metrics();
+  // Stages of 7, 7 and 2 actions: two distinct (length, limit) sets and two
+  // class lists, each computed once whichever request asked first.
+  EXPECT_EQ(count(after, "stage_classes", "miss") -
+                count(before, "stage_classes", "miss"),
+            2);
+  EXPECT_EQ(count(after, "admissible_sets", "miss") -
+                count(before, "admissible_sets", "miss"),
+            2);
+  EXPECT_GE(count(after, "admissible_sets", "hit") -
+                count(before, "admissible_sets", "hit"),
+            4);
+}
+
+TEST_F(PlanningRpcTest, MetricsCountRequestsByMethodAndCode) {
+  v1::SolveOptimalRequest request;
+  *request.mutable_automaton() = Room(4);
+  v1::SolveOptimalResponse response;
+  grpc::ClientContext context;
+  ASSERT_TRUE(server_->stub().SolveOptimal(&context, request, &response).ok());
+  const std::string m = Metrics();
+  EXPECT_GE(testing::MetricValue(
+                m, "kplan_requests_total{code=\"OK\",method=\"SolveOptimal\"}"),
+            1);
+  EXPECT_THAT(m, HasSubstr("kplan_request_duration_seconds_bucket"));
+  EXPECT_THAT(m, HasSubstr("kplan_active_searches"));
+}
+
+}  // namespace
+}  // namespace kplan
