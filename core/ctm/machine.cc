@@ -7,13 +7,13 @@ namespace kplan::ctm {
 
 absl::StatusOr<MachineSpace> MachineSpace::Create(int states, int symbols) {
   if (states < 1 || states > kMaxStates) {
-    return absl::InvalidArgumentError(absl::StrFormat(
-        "states must be in 1..%d, got %d", kMaxStates, states));
+    return absl::InvalidArgumentError(
+        absl::StrFormat("states must be in 1..%d, got %d", kMaxStates, states));
   }
   if (symbols < kMinAlphabet || symbols > kMaxSymbols) {
-    return absl::InvalidArgumentError(absl::StrFormat(
-        "symbols must be in %d..%d, got %d", kMinAlphabet, kMaxSymbols,
-        symbols));
+    return absl::InvalidArgumentError(
+        absl::StrFormat("symbols must be in %d..%d, got %d", kMinAlphabet,
+                        kMaxSymbols, symbols));
   }
   return MachineSpace(states, symbols);
 }

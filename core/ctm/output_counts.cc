@@ -7,8 +7,7 @@
 
 namespace kplan::ctm {
 
-absl::StatusOr<OutputCounts> OutputCounts::Create(int alphabet,
-                                                  int max_length,
+absl::StatusOr<OutputCounts> OutputCounts::Create(int alphabet, int max_length,
                                                   bool track_strings) {
   if (max_length < 1 || max_length > kMaxLength) {
     return absl::InvalidArgumentError(absl::StrFormat(

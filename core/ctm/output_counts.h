@@ -94,8 +94,8 @@ class OutputCounts {
                bool track_strings);
 
   void RecordOne(const Symbol* s, int length, uint64_t weight) {
-    class_counts_[length - 1][index_->IndexOf(
-        absl::MakeConstSpan(s, length))] += weight;
+    class_counts_[length - 1]
+                 [index_->IndexOf(absl::MakeConstSpan(s, length))] += weight;
     if (track_strings_) orbit_counts_[OrbitKey(s, length)] += weight;
   }
 

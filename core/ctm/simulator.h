@@ -11,7 +11,8 @@
 //    the machine's state graph;
 //  * escapee: the head stands on a fresh cell beyond the visited segment and
 //    the chain of blank-reading entries keeps moving outward through a cycle
-//    of states, so it runs over blank tape forever.
+//    of states, so it runs over blank tape forever;
+//  * cycles and translated cycles (see cycle_detector.h).
 //
 // Not thread-safe: one Simulator per thread.
 #ifndef KPLAN_CORE_CTM_SIMULATOR_H_
@@ -22,6 +23,7 @@
 
 #include "absl/types/span.h"
 #include "core/complexity/symbols.h"
+#include "core/ctm/cycle_detector.h"
 #include "core/ctm/machine.h"
 
 namespace kplan::ctm {
@@ -48,6 +50,10 @@ class Simulator {
   uint64_t total_steps() const { return total_steps_; }
 
  private:
+  // Steps run before the filters start: most halting machines halt sooner,
+  // and a run this short costs less than analyzing the machine.
+  static constexpr uint64_t kPlainSteps = 16;
+
   // Fills escape_left_/escape_right_ for `table`; false if no halting entry
   // is reachable from the start state.
   bool Analyze(const TransitionTable& table);
@@ -60,8 +66,10 @@ class Simulator {
   int64_t last_lo_;
   int64_t last_hi_;
   uint64_t total_steps_ = 0;
+  CycleDetector cycles_;
   // escape_*_[row]: a machine entering state row/m on a fresh cell beyond
   // that edge never comes back.
+  uint8_t state_of_row_[kMaxEntries];  // row / symbols, without dividing
   bool escape_left_[kMaxEntries];
   bool escape_right_[kMaxEntries];
 };

@@ -1,0 +1,1 @@
+kplan_add_bench(ctm_bench SOURCES ctm_bench.cc)
