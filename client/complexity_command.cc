@@ -1,5 +1,6 @@
 // kplan complexity: one EstimateComplexity request for all sequences, one
 // value per line in input order, printed with full double precision.
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -17,6 +18,8 @@
 
 ABSL_FLAG(std::string, input, "",
           "File with one sequence per line ('-' for stdin); instead of SEQ...");
+ABSL_FLAG(int, batch, 10000,
+          "Sequences per request (the server's --max_batch_sequences caps it)");
 ABSL_FLAG(bool, blocks, false,
           "Also print each BDM decomposition: value, then block:count:ctm");
 
@@ -65,21 +68,28 @@ int RunComplexity(const std::vector<std::string>& args) {
   if (sequences.empty()) {
     return UsageError("no sequences: give SEQ... or --input FILE");
   }
-  for (std::string& s : sequences) request.add_sequences(std::move(s));
-
+  const int batch = absl::GetFlag(FLAGS_batch);
+  if (batch < 1) return UsageError("--batch must be >= 1");
   auto stub = v1::Planner::NewStub(MakeChannel());
-  grpc::ClientContext context;
-  SetDeadline(context);
-  v1::EstimateComplexityResponse response;
-  grpc::Status status = stub->EstimateComplexity(&context, request, &response);
-  if (!status.ok()) return ReportError(status);
-  for (const v1::ComplexityResult& r : response.results()) {
-    std::string line = absl::StrCat(absl::StrFormat("%.17g", r.value()));
-    for (const v1::BlockTerm& b : r.blocks()) {
-      absl::StrAppend(&line, "\t", b.block(), ":", b.count(), ":",
-                      absl::StrFormat("%.17g", b.ctm_bits()));
+  // One request per batch, in input order, so any input size works.
+  for (size_t first = 0; first < sequences.size(); first += batch) {
+    request.clear_sequences();
+    const size_t last = std::min(sequences.size(), first + batch);
+    for (size_t i = first; i < last; ++i) request.add_sequences(sequences[i]);
+    grpc::ClientContext context;
+    SetDeadline(context);
+    v1::EstimateComplexityResponse response;
+    grpc::Status status =
+        stub->EstimateComplexity(&context, request, &response);
+    if (!status.ok()) return ReportError(status);
+    for (const v1::ComplexityResult& r : response.results()) {
+      std::string line = absl::StrFormat("%.17g", r.value());
+      for (const v1::BlockTerm& b : r.blocks()) {
+        absl::StrAppend(&line, "\t", b.block(), ":", b.count(), ":",
+                        absl::StrFormat("%.17g", b.ctm_bits()));
+      }
+      std::printf("%s\n", line.c_str());
     }
-    std::printf("%s\n", line.c_str());
   }
   return kExitOk;
 }

@@ -377,18 +377,7 @@ int RunScap(const std::vector<std::string>& args) {
   std::vector<std::string> labels;
   for (const v1::ScapPlan& plan : result.plans()) {
     if (Jsonl()) {
-      v1::Solution s;
-      s.set_rank(static_cast<int64_t>(paths.size()) + 1);
-      *s.mutable_actions() = plan.actions();
-      *s.mutable_action_names() = plan.action_names();
-      s.set_digits(plan.digits());
-      *s.mutable_states() = plan.states();
-      *s.mutable_cells() = plan.cells();
-      s.set_reward(plan.reward());
-      s.set_objective(plan.objective());
-      std::printf("{\"start_state\":%d,\"feasible\":%s,\"plan\":%s}\n",
-                  plan.start_state(), plan.feasible() ? "true" : "false",
-                  JsonSolution(s).c_str());
+      std::printf("%s\n", JsonScapPlan(plan).c_str());
     } else if (!plan.feasible()) {
       std::printf("from state %d: no plan satisfies the limits\n",
                   plan.start_state());
@@ -410,17 +399,20 @@ int RunScap(const std::vector<std::string>& args) {
     labels.push_back(
         std::string(1, static_cast<char>('A' + labels.size() % 26)));
   }
-  if (!Jsonl()) {
+  if (Jsonl()) {
+    std::printf("%s\n",
+                JsonScapSummary(result, absl::GetFlag(FLAGS_values)).c_str());
+  } else {
     std::string sizes;
     for (int64_t n : result.admissible_sequences()) {
       absl::StrAppend(&sizes, " ", n);
     }
     if (!sizes.empty()) std::printf("|A_k| per stage:%s\n", sizes.c_str());
     std::printf("solved in %.3f s\n", result.elapsed_seconds());
-  }
-  if (absl::GetFlag(FLAGS_values)) {
-    for (int s = 0; s < result.values_size(); ++s) {
-      std::printf("%d\t%.17g\n", s, result.values(s));
+    if (absl::GetFlag(FLAGS_values)) {
+      for (int s = 0; s < result.values_size(); ++s) {
+        std::printf("%d\t%.17g\n", s, result.values(s));
+      }
     }
   }
   if (svg && result.has_grid()) {

@@ -124,22 +124,29 @@ std::string SvgHeatMap(const v1::GridWorld& g,
       "<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n"
       "<text x=\"%.0f\" y=\"18\">%s</text>\n",
       size + 2 * pad, size + 2 * pad, pad, title);
+  // 64 colour levels; a run of equal colour in a row is one rectangle, which
+  // keeps a 60 x 60 map small.
+  auto fill_of = [&](int x, int y) -> std::string {
+    const size_t s = static_cast<size_t>((y - 1) * g.width() + (x - 1));
+    if (s >= values.size() || !std::isfinite(values[s])) return "#bbbbbb";
+    const double raw = hi > lo ? (values[s] - lo) / (hi - lo) : 1.0;
+    const double f = std::round(raw * 63) / 63;
+    return absl::StrFormat(
+        "rgb(%d,%d,%d)", static_cast<int>(40 + 200 * f),
+        static_cast<int>(60 + 60 * (1 - std::abs(2 * f - 1))),
+        static_cast<int>(40 + 200 * (1 - f)));
+  };
   for (int y = 1; y <= g.height(); ++y) {
-    for (int x = 1; x <= g.width(); ++x) {
-      const size_t s = static_cast<size_t>((y - 1) * g.width() + (x - 1));
-      std::string fill = "#bbbbbb";
-      if (s < values.size() && std::isfinite(values[s])) {
-        const double f = hi > lo ? (values[s] - lo) / (hi - lo) : 1.0;
-        fill = absl::StrFormat(
-            "rgb(%d,%d,%d)", static_cast<int>(40 + 200 * f),
-            static_cast<int>(60 + 60 * (1 - std::abs(2 * f - 1))),
-            static_cast<int>(40 + 200 * (1 - f)));
-      }
+    for (int x = 1; x <= g.width();) {
+      const std::string fill = fill_of(x, y);
+      int run = 1;
+      while (x + run <= g.width() && fill_of(x + run, y) == fill) ++run;
       absl::StrAppendFormat(&svg,
                             "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" "
                             "height=\"%.2f\" fill=\"%s\"/>\n",
-                            pad + cell * (x - 1), pad + cell * (y - 1), cell,
-                            cell, fill);
+                            pad + cell * (x - 1), pad + cell * (y - 1),
+                            cell * run, cell, fill);
+      x += run;
     }
   }
   DrawRoom(g, pad, pad, cell, &svg);
@@ -161,20 +168,69 @@ std::string SvgHeatMap(const v1::GridWorld& g,
   return svg + "</svg>\n";
 }
 
-std::string JsonSolution(const v1::Solution& s) {
-  std::vector<std::string> names, cells;
-  for (const std::string& n : s.action_names()) names.push_back(JsonString(n));
-  for (const v1::Cell& c : s.cells()) {
-    cells.push_back(absl::StrFormat("[%d,%d]", c.x(), c.y()));
+namespace {
+
+std::string JsonDouble(double v) {
+  if (std::isnan(v)) return "null";
+  if (std::isinf(v)) return v > 0 ? "\"Infinity\"" : "\"-Infinity\"";
+  return absl::StrFormat("%.17g", v);
+}
+
+template <typename Numbers>
+std::string JsonDoubles(const Numbers& values) {
+  std::vector<std::string> out;
+  for (double v : values) out.push_back(JsonDouble(v));
+  return absl::StrCat("[", absl::StrJoin(out, ","), "]");
+}
+
+std::string JsonCells(
+    const google::protobuf::RepeatedPtrField<v1::Cell>& cells) {
+  std::vector<std::string> out;
+  for (const v1::Cell& c : cells) {
+    out.push_back(absl::StrFormat("[%d,%d]", c.x(), c.y()));
   }
+  return absl::StrCat("[", absl::StrJoin(out, ","), "]");
+}
+
+std::string JsonNames(
+    const google::protobuf::RepeatedPtrField<std::string>& names) {
+  std::vector<std::string> out;
+  for (const std::string& n : names) out.push_back(JsonString(n));
+  return absl::StrCat("[", absl::StrJoin(out, ","), "]");
+}
+
+}  // namespace
+
+std::string JsonScapPlan(const v1::ScapPlan& p) {
   return absl::StrFormat(
-      "{\"rank\":%d,\"complexity\":%.17g,\"reward\":%.17g,\"objective\":%.17g,"
-      "\"actions\":[%s],\"digits\":%s,\"states\":[%s],\"cells\":[%s],"
+      "{\"start_state\":%d,\"feasible\":%s,\"reward\":%s,\"objective\":%s,"
+      "\"stage_complexity\":%s,\"actions\":%s,\"digits\":%s,"
+      "\"states\":[%s],\"cells\":%s}",
+      p.start_state(), p.feasible() ? "true" : "false", JsonDouble(p.reward()),
+      JsonDouble(p.objective()), JsonDoubles(p.stage_complexity()),
+      JsonNames(p.action_names()), JsonString(p.digits()),
+      absl::StrJoin(p.states(), ","), JsonCells(p.cells()));
+}
+
+std::string JsonScapSummary(const v1::ScapResult& r, bool values) {
+  std::string out = absl::StrFormat(
+      "{\"summary\":{\"admissible_sequences\":[%s],\"stage_lengths\":[%s],"
+      "\"elapsed_seconds\":%.6f",
+      absl::StrJoin(r.admissible_sequences(), ","),
+      absl::StrJoin(r.stage_lengths(), ","), r.elapsed_seconds());
+  if (values) absl::StrAppend(&out, ",\"values\":", JsonDoubles(r.values()));
+  return out + "}}";
+}
+
+std::string JsonSolution(const v1::Solution& s) {
+  return absl::StrFormat(
+      "{\"rank\":%d,\"complexity\":%s,\"reward\":%s,\"objective\":%s,"
+      "\"actions\":%s,\"digits\":%s,\"states\":[%s],\"cells\":%s,"
       "\"nodes_expanded\":%d,\"elapsed_seconds\":%.6f}",
-      s.rank(), s.complexity(), s.reward(), s.objective(),
-      absl::StrJoin(names, ","), JsonString(s.digits()),
-      absl::StrJoin(s.states(), ","), absl::StrJoin(cells, ","),
-      s.nodes_expanded(), s.elapsed_seconds());
+      s.rank(), JsonDouble(s.complexity()), JsonDouble(s.reward()),
+      JsonDouble(s.objective()), JsonNames(s.action_names()),
+      JsonString(s.digits()), absl::StrJoin(s.states(), ","),
+      JsonCells(s.cells()), s.nodes_expanded(), s.elapsed_seconds());
 }
 
 }  // namespace kplan::client

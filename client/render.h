@@ -34,6 +34,14 @@ std::string SvgHeatMap(const v1::GridWorld& grid,
 // digits, states, cells ([x, y] pairs), nodes_expanded, elapsed_seconds.
 std::string JsonSolution(const v1::Solution& solution);
 
+// One JSON object per SCAP plan: start_state, feasible, reward, objective,
+// stage_complexity, actions (names), digits, states, cells.
+std::string JsonScapPlan(const v1::ScapPlan& plan);
+
+// The SCAP result's summary: admissible_sequences and stage_lengths per
+// stage, elapsed_seconds, and V_0 of every state when `values`.
+std::string JsonScapSummary(const v1::ScapResult& result, bool values);
+
 }  // namespace kplan::client
 
 #endif  // KPLAN_CLIENT_RENDER_H_

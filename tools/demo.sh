@@ -1,16 +1,21 @@
 #!/usr/bin/env bash
 # Installs the dependencies, builds kplan, starts kplan-server on a free
-# loopback port, runs a demo query through the kplan CLI, and stops the
-# server.
+# loopback port, and through the kplan CLI: checks its health, lists its
+# tables, estimates a few complexities, and streams COPS on the paper's small
+# room (10 x 10, start (1,1), goal (10,10), T = 17), printing the room with
+# the first trajectory. Then stops the server.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./tools/build.sh
 
 server_flags=(--host=127.0.0.1 --port=0 --metrics_port=0 --log_level=warn)
 table=""
-if compgen -G "data/ctm/*.kctm" >/dev/null; then
+actions=4
+if [ -f data/ctm/ctm-b5-d12.kctm ]; then
+  table="ctm-b5-d12"  # the paper's setting: 5 actions, 5-symbol table
+  actions=5
+elif [ -f data/ctm/ctm-b4-d12.kctm ]; then
   table="ctm-b4-d12"
-  [ -f data/ctm/ctm-b5-d12.kctm ] && table="ctm-b5-d12"
 elif [ -f ../shared/ctm/ctm-b4-d12.tsv ]; then
   echo "demo: data/ctm/ has no tables yet; using the published tables in ../shared/ctm/"
   server_flags+=(--ctm_dir=../shared/ctm)
@@ -50,3 +55,11 @@ else
   values=$("${kplan[@]}" complexity --estimator=lz76 "${sequences[@]}")
 fi
 paste <(printf '%s\n' "${sequences[@]}") <(printf '%s\n' "$values")
+
+if [ -n "$table" ]; then
+  echo
+  echo "COPS on the paper's small room with $actions actions and table $table"
+  echo "(sequences stream in as they are found):"
+  "${kplan[@]}" cops --preset=eval1 --grid=10 --actions="$actions" \
+    --table="$table" --k=8
+fi

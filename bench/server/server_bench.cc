@@ -1,10 +1,14 @@
 // EstimateComplexity throughput over loopback: a PlannerService in this
 // process behind a real gRPC server on 127.0.0.1, called through the
 // generated stub.
+#include <limits>
 #include <random>
 
 #include "benchmark/benchmark.h"
+#include "core/automaton/grid_world.h"
+#include "core/complexity/ctm_table_io.h"
 #include "core/complexity/ctm_table_set.h"
+#include "core/planning/plan_search.h"
 #include "grpcpp/grpcpp.h"
 #include "kplan/v1/planner.grpc.pb.h"
 #include "server/planner_service.h"
@@ -14,12 +18,34 @@
 namespace kplan {
 namespace {
 
+// The project's alphabet-4 table when it is built, else a synthetic one of
+// the same shape; named "b4" either way.
+std::shared_ptr<const CtmTable> Alphabet4Table() {
+  auto loaded =
+      LoadCtmTable(std::string(KPLAN_SOURCE_DIR) + "/data/ctm/ctm-b4-d12.kctm");
+  std::shared_ptr<const CtmTable> table =
+      loaded.ok() ? std::make_shared<const CtmTable>(*std::move(loaded))
+                  : testing::MakeTestTable(4, 12, 4);
+  std::vector<std::vector<double>> values(table->max_length());
+  for (int n = 1; n <= table->max_length(); ++n) {
+    for (uint32_t i = 0; i < table->index().Size(n); ++i) {
+      values[n - 1].push_back(table->Present(n, i)
+                                  ? table->ValueAt(n, i)
+                                  : std::numeric_limits<double>::quiet_NaN());
+    }
+  }
+  auto renamed =
+      CtmTable::FromValues("b4", 4, std::move(values), table->provenance());
+  return std::make_shared<const CtmTable>(*std::move(renamed));
+}
+
 struct LoopbackServer {
   LoopbackServer() {
     spdlog::set_level(spdlog::level::warn);  // no per-request log lines
     auto table = testing::MakeTestTable(5, 12, 9);
-    // Rename through the set: the synthetic table is "test-b5".
+    // The synthetic table is "test-b5".
     (void)tables.Add(table);
+    (void)tables.Add(Alphabet4Table());
     service = std::make_unique<server::PlannerService>(
         &tables, server::ServerLimits(), server::CacheSizes(), &metrics);
     grpc::ServerBuilder builder;
@@ -90,6 +116,80 @@ void BM_EstimateComplexityUnaryThreads(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_EstimateComplexityUnaryThreads)->Threads(4)->UseRealTime();
+
+v1::CopsRequest Eval1Cops(int n, int k) {
+  v1::CopsRequest request;
+  v1::GridWorld* g = request.mutable_automaton()->mutable_grid();
+  g->set_preset(v1::GRID_PRESET_EVAL1);
+  g->set_size(n);
+  g->set_actions(v1::GRID_ACTION_SET_FOUR);
+  request.mutable_estimator()->set_table("b4");
+  request.mutable_budget()->set_max_results(k);
+  return request;
+}
+
+// Time from sending a Cops request (paper's small room, 4 actions) to
+// receiving its first solution.
+void BM_CopsFirstSolutionLoopback(benchmark::State& state) {
+  auto& server = Server();
+  const auto request = Eval1Cops(10, 1);
+  for (auto _ : state) {
+    grpc::ClientContext context;
+    auto reader = server.stub->Cops(&context, request);
+    v1::CopsResponse event;
+    while (reader->Read(&event) && !event.has_solution()) {
+    }
+    state.PauseTiming();
+    while (reader->Read(&event)) {
+    }
+    reader->Finish();
+    state.ResumeTiming();
+  }
+}
+BENCHMARK(BM_CopsFirstSolutionLoopback)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// 30 sequences of eval1(n) through the server, and the same search in this
+// process: their ratio is the cost of streaming.
+void BM_CopsLoopback(benchmark::State& state) {
+  auto& server = Server();
+  const auto request = Eval1Cops(static_cast<int>(state.range(0)), 30);
+  int64_t solutions = 0;
+  for (auto _ : state) {
+    grpc::ClientContext context;
+    auto reader = server.stub->Cops(&context, request);
+    v1::CopsResponse event;
+    while (reader->Read(&event)) solutions += event.has_solution();
+    if (!reader->Finish().ok()) state.SkipWithError("Cops failed");
+  }
+  state.counters["solutions"] =
+      benchmark::Counter(solutions, benchmark::Counter::kAvgIterations);
+}
+BENCHMARK(BM_CopsLoopback)
+    ->Arg(10)
+    ->Arg(60)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+void BM_CopsInProcess(benchmark::State& state) {
+  static auto table = Alphabet4Table();
+  auto automaton = std::make_shared<const Automaton>(*MakeGridWorld(
+      Eval1(static_cast<int>(state.range(0)), GridActions::kFour)));
+  for (auto _ : state) {
+    SearchOptions options;
+    options.budget.max_results = 30;
+    auto search = PlanSearch::Create(automaton, table, options);
+    int64_t found = 0;
+    search.value()->Run([&](const PlanResult&) { return ++found < 30; });
+    benchmark::DoNotOptimize(found);
+  }
+}
+BENCHMARK(BM_CopsInProcess)
+    ->Arg(10)
+    ->Arg(60)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace kplan

@@ -87,6 +87,10 @@ TEST_F(CliTest, ReadsSequencesFromInputFileOrStdin) {
   ASSERT_EQ(a.exit_code, 0) << a.err;
   Result b = RunCli(Server() + " complexity --table=syn-b2 0101 0011");
   EXPECT_EQ(a.out, b.out);
+  // One request per sequence gives the same lines in the same order.
+  Result c =
+      RunCli(Server() + " complexity --table=syn-b2 --batch=1 0101 0011");
+  EXPECT_EQ(c.out, b.out);
   EXPECT_EQ(std::count(a.out.begin(), a.out.end(), '\n'), 2);
 }
 
@@ -107,6 +111,41 @@ TEST_F(CliTest, UsageErrorsExitTwo) {
             2);
   EXPECT_EQ(RunCli(Server() + " frobnicate").exit_code, 2);
   EXPECT_EQ(RunCli("").exit_code, 2);
+}
+
+TEST_F(CliTest, CopsStreamsTextAndJsonLines) {
+  const std::string room =
+      " --preset=eval1 --grid=5 --actions=4 --table=syn-b4 --block=8 --k=3";
+  Result text = RunCli(Server() + " cops" + room);
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_THAT(text.out, HasSubstr("#1 "));
+  EXPECT_THAT(text.out, HasSubstr("stopped: FOUND_K after 3 solutions"));
+  EXPECT_THAT(text.out, HasSubstr("S"));  // the room with the first path
+  EXPECT_THAT(text.out, HasSubstr("G"));
+  Result jsonl = RunCli(Server() + " cops --format=jsonl" + room);
+  ASSERT_EQ(jsonl.exit_code, 0) << jsonl.err;
+  std::vector<std::string> lines =
+      absl::StrSplit(jsonl.out, '\n', absl::SkipEmpty());
+  ASSERT_EQ(lines.size(), 4u);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_THAT(lines[i], HasSubstr(absl::StrCat("{\"rank\":", i + 1)));
+    EXPECT_THAT(lines[i], HasSubstr("\"actions\":[\""));
+    EXPECT_THAT(lines[i], HasSubstr("\"states\":[0,"));
+  }
+  EXPECT_THAT(lines[3], HasSubstr("\"stop_reason\":\"FOUND_K\""));
+  const std::string svg = ::testing::TempDir() + "/kplan-cops-test.svg";
+  Result fig = RunCli(Server() + " cops --svg=" + svg + room);
+  ASSERT_EQ(fig.exit_code, 0) << fig.err;
+  EXPECT_THAT(Slurp(svg), HasSubstr("<polyline"));
+  std::remove(svg.c_str());
+}
+
+TEST_F(CliTest, InvalidSpecIsReportedWithTheField) {
+  Result r = RunCli(Server() +
+                    " cops --preset=eval1 --grid=5 --actions=4 --table=syn-b4 "
+                    "--block=8 --goal=9,9");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.err, HasSubstr("automaton.grid.goals[0]"));
 }
 
 TEST_F(CliTest, TablesAndHealth) {
