@@ -15,6 +15,7 @@ int RunSolve(const std::vector<std::string>& args);
 int RunCops(const std::vector<std::string>& args);
 int RunPlan(const std::vector<std::string>& args);
 int RunScap(const std::vector<std::string>& args);
+int RunLoadtest(const std::vector<std::string>& args);
 
 }  // namespace kplan::client
 

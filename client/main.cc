@@ -4,6 +4,7 @@
 //   kplan tables
 //   kplan health
 //   kplan cops --preset eval1 --grid 10 --table ctm-b5-d12 [--mode exact]
+//   kplan loadtest --streams 64 --unary_rate 1000 --duration 60s
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -27,6 +28,9 @@ constexpr char kUsage[] =
     "  cops        stream low-complexity optimal sequences (COPS)\n"
     "  plan        stream sequences by reward - beta * complexity\n"
     "  scap        stage-wise complexity-limited plans and values (SCAP)\n"
+    "  loadtest    load a server for --duration: --streams COPS streams,\n"
+    "              --unary_rate requests/s; reports throughput, latency,\n"
+    "              errors, the server's RSS (--server_pid or --metrics_url)\n"
     "\n"
     "Automata: --spec FILE.json (the request in protobuf JSON), or grid\n"
     "shortcuts --preset eval1|eval2-corner|eval2-center, --grid N,\n"
@@ -54,6 +58,7 @@ int main(int argc, char** argv) {
   if (command == "cops") return kplan::client::RunCops(args);
   if (command == "plan") return kplan::client::RunPlan(args);
   if (command == "scap") return kplan::client::RunScap(args);
+  if (command == "loadtest") return kplan::client::RunLoadtest(args);
   return kplan::client::UsageError("unknown subcommand \"" + command +
                                    "\"; run kplan --help");
 }

@@ -1,5 +1,9 @@
 #include "server/metrics.h"
 
+#include <unistd.h>
+
+#include <cstdio>
+
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 
@@ -13,7 +17,35 @@ prometheus::Histogram::BucketBoundaries LatencyBuckets() {
           1,    3,    10,   30,   60,   120,  300, 600};
 }
 
+// Resident set size of this process from /proc/self/statm (pages), or 0
+// where /proc is unavailable.
+double ResidentBytes() {
+  std::FILE* f = std::fopen("/proc/self/statm", "r");
+  if (f == nullptr) return 0;
+  long size = 0, resident = 0;
+  const int n = std::fscanf(f, "%ld %ld", &size, &resident);
+  std::fclose(f);
+  return n == 2 ? static_cast<double>(resident) * sysconf(_SC_PAGESIZE) : 0;
+}
+
 }  // namespace
+
+// Exposed instead of the registry, so the gauge is fresh when read remotely
+// (a load test watches it for growth) without a sampling thread.
+class Metrics::ScrapeHook : public prometheus::Collectable {
+ public:
+  ScrapeHook(std::shared_ptr<prometheus::Registry> registry,
+             prometheus::Gauge* resident)
+      : registry_(std::move(registry)), resident_(resident) {}
+  std::vector<prometheus::MetricFamily> Collect() const override {
+    resident_->Set(ResidentBytes());
+    return registry_->Collect();
+  }
+
+ private:
+  std::shared_ptr<prometheus::Registry> registry_;
+  prometheus::Gauge* resident_;
+};
 
 Metrics::Metrics()
     : registry_(std::make_shared<prometheus::Registry>()),
@@ -37,7 +69,13 @@ Metrics::Metrics()
                             .Name("kplan_active_searches")
                             .Help("Cops, Plan and Scap calls in flight")
                             .Register(*registry_)
-                            .Add({})) {}
+                            .Add({})),
+      resident_memory_(&prometheus::BuildGauge()
+                            .Name("kplan_process_resident_memory_bytes")
+                            .Help("Resident set size of the server process")
+                            .Register(*registry_)
+                            .Add({})),
+      hook_(std::make_shared<ScrapeHook>(registry_, resident_memory_)) {}
 
 absl::Status Metrics::Serve(const std::string& host, int port) {
   try {
@@ -48,7 +86,7 @@ absl::Status Metrics::Serve(const std::string& host, int port) {
     return absl::UnavailableError(absl::StrCat("cannot serve metrics on ", host,
                                                ":", port, ": ", e.what()));
   }
-  exposer_->RegisterCollectable(registry_);
+  exposer_->RegisterCollectable(hook_);
   return absl::OkStatus();
 }
 

@@ -6,6 +6,7 @@
 //   kplan_nodes_expanded_total{method}       search node expansions
 //   kplan_cache_requests_total{cache,result} cache hits and misses
 //   kplan_active_searches                    Cops, Plan, Scap in flight
+//   kplan_process_resident_memory_bytes      the server's RSS, read on scrape
 //
 // Thread-safe: every method may be called from any thread. A Metrics
 // without an exposer (port < 0) still counts, for tests and benchmarks.
@@ -41,12 +42,17 @@ class Metrics {
   prometheus::Gauge& active_searches() { return *active_searches_; }
 
  private:
+  // Refreshes the RSS gauge on every scrape, then collects the registry.
+  class ScrapeHook;
+
   std::shared_ptr<prometheus::Registry> registry_;
   prometheus::Family<prometheus::Counter>& requests_;
   prometheus::Family<prometheus::Histogram>& latency_;
   prometheus::Family<prometheus::Counter>& nodes_;
   prometheus::Family<prometheus::Counter>& cache_;
   prometheus::Gauge* active_searches_;
+  prometheus::Gauge* resident_memory_;
+  std::shared_ptr<ScrapeHook> hook_;
   std::unique_ptr<prometheus::Exposer> exposer_;
 };
 

@@ -203,6 +203,9 @@ grpc::Status HandleCops(ServerState& state, grpc::ServerContext* context,
                         RequestLog& log) {
   SearchSlots::Lease lease(&state.slots);
   if (!lease.ok()) return Busy(state);
+  // Before the search is built, so the gauge drops only once its memory is
+  // freed (a reader of the gauge may then trust the process's RSS).
+  ActiveSearch active(state.metrics);
   SearchMode mode;
   switch (request.mode()) {
     case v1::COPS_MODE_UNSPECIFIED:
@@ -222,12 +225,9 @@ grpc::Status HandleCops(ServerState& state, grpc::ServerContext* context,
                     request.start_state(), request.has_progress_interval_ms(),
                     request.progress_interval_ms(), mode, 0.0, log);
   if (!prepared.ok()) return ToGrpc(prepared.status());
-  ActiveSearch active(state.metrics);
-  grpc::Status status =
-      StreamSearch(context, *prepared->search, prepared->budget,
-                   prepared->interval, prepared->automaton, writer, log);
-  state.metrics->AddNodes("Cops", prepared->search->stats().nodes_expanded);
-  return status;
+  return StreamSearch(context, *prepared->search, prepared->budget,
+                      prepared->interval, prepared->automaton, writer, log,
+                      state.metrics, "Cops");
 }
 
 grpc::Status HandlePlan(ServerState& state, grpc::ServerContext* context,
@@ -236,6 +236,9 @@ grpc::Status HandlePlan(ServerState& state, grpc::ServerContext* context,
                         RequestLog& log) {
   SearchSlots::Lease lease(&state.slots);
   if (!lease.ok()) return Busy(state);
+  // Before the search is built, so the gauge drops only once its memory is
+  // freed (a reader of the gauge may then trust the process's RSS).
+  ActiveSearch active(state.metrics);
   absl::StatusOr<PreparedSearch> prepared = PrepareSearch(
       state, context, request.automaton(), request.estimator(),
       request.budget(), request.has_start_state(), request.start_state(),
@@ -243,12 +246,9 @@ grpc::Status HandlePlan(ServerState& state, grpc::ServerContext* context,
       SearchMode::kPsi, request.beta(), log);
   if (!prepared.ok()) return ToGrpc(prepared.status());
   log.Add("beta", absl::StrCat(request.beta()));
-  ActiveSearch active(state.metrics);
-  grpc::Status status =
-      StreamSearch(context, *prepared->search, prepared->budget,
-                   prepared->interval, prepared->automaton, writer, log);
-  state.metrics->AddNodes("Plan", prepared->search->stats().nodes_expanded);
-  return status;
+  return StreamSearch(context, *prepared->search, prepared->budget,
+                      prepared->interval, prepared->automaton, writer, log,
+                      state.metrics, "Plan");
 }
 
 }  // namespace kplan::server

@@ -7,6 +7,8 @@
 // block while the client is not reading (HTTP/2 flow control), which pauses
 // the search instead of buffering results without bound. The last event is
 // the Summary; the status says why the search stopped (see FinalStatus).
+// kplan_nodes_expanded_total{method} grows at every progress tick, so a
+// scrape shows a running search advance (or stall on a slow reader).
 #ifndef KPLAN_SERVER_SEARCH_STREAM_H_
 #define KPLAN_SERVER_SEARCH_STREAM_H_
 
@@ -14,6 +16,7 @@
 #include "core/planning/plan_search.h"
 #include "grpcpp/grpcpp.h"
 #include "server/automaton_mapping.h"
+#include "server/metrics.h"
 #include "server/request_log.h"
 #include "server/search_mapping.h"
 
@@ -23,10 +26,15 @@ template <typename Response>
 grpc::Status StreamSearch(grpc::ServerContext* context, PlanSearch& search,
                           const SearchBudget& budget, absl::Duration interval,
                           const ResolvedAutomaton& automaton,
-                          grpc::ServerWriter<Response>* writer,
-                          RequestLog& log) {
+                          grpc::ServerWriter<Response>* writer, RequestLog& log,
+                          Metrics* metrics, const char* method) {
   absl::Time next_progress = absl::Now() + interval;
   bool client_gone = false;
+  int64_t nodes_counted = 0;
+  auto count_nodes = [&](int64_t nodes) {
+    metrics->AddNodes(method, static_cast<double>(nodes - nodes_counted));
+    nodes_counted = nodes;
+  };
   while (true) {
     if (context->IsCancelled()) search.Cancel();
     const PlanSearch::StepStatus step = search.Step();
@@ -41,10 +49,12 @@ grpc::Status StreamSearch(grpc::ServerContext* context, PlanSearch& search,
       }
     }
     const absl::Time now = absl::Now();
-    if (now >= next_progress && !client_gone) {
+    if (now >= next_progress) {
+      const SearchStats stats = search.stats();
+      count_nodes(stats.nodes_expanded);
       Response event;
-      FillProgress(search.stats(), event.mutable_progress());
-      if (!writer->Write(event)) {
+      FillProgress(stats, event.mutable_progress());
+      if (!client_gone && !writer->Write(event)) {
         client_gone = true;
         search.Cancel();
       }
@@ -52,6 +62,7 @@ grpc::Status StreamSearch(grpc::ServerContext* context, PlanSearch& search,
     }
   }
   const SearchStats stats = search.stats();
+  count_nodes(stats.nodes_expanded);
   if (!client_gone) {
     Response event;
     v1::Summary* summary = event.mutable_summary();

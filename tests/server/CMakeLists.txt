@@ -19,3 +19,9 @@ target_compile_definitions(cli_test PRIVATE
   KPLAN_SERVER_BINARY="$<TARGET_FILE:kplan-server>"
   KPLAN_CLI_BINARY="$<TARGET_FILE:kplan>")
 add_dependencies(cli_test kplan-server kplan)
+
+kplan_add_test(fault_test SOURCES fault_test.cc
+  LIBS kplan_server_test_support kplan_proto)
+target_compile_definitions(fault_test PRIVATE
+  KPLAN_SERVER_BINARY="$<TARGET_FILE:kplan-server>")
+add_dependencies(fault_test kplan-server)

@@ -158,6 +158,26 @@ TEST_F(CliTest, TablesAndHealth) {
   EXPECT_EQ(health.out, "SERVING\n");
 }
 
+TEST_F(CliTest, LoadtestReportsThroughputLatencyAndServerRss) {
+  Result r = RunCli(absl::StrCat(
+      Server(),
+      " loadtest --preset eval1 --grid 6 --actions 4 --table syn-b4 "
+      "--block 8 --k 5 --streams 2 --unary_rate 50 --duration 5s "
+      "--format json --metrics_url 127.0.0.1:",
+      server_->process().metrics_port()));
+  EXPECT_THAT(r.out, HasSubstr("\"errors\":0,")) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("\"cops\":{\"ok\":"));
+  EXPECT_THAT(r.out, HasSubstr("\"estimate\":{\"ok\":"));
+  EXPECT_THAT(r.out, HasSubstr("\"solve\":{\"ok\":"));
+  // One RSS sample a second from the server's gauge, then a verdict.
+  EXPECT_THAT(r.out, HasSubstr("\"rss\":{\"source\":\"http://127.0.0.1:"));
+  EXPECT_THAT(r.out, ::testing::ContainsRegex("\"bytes\":\\[[0-9]+,"));
+  EXPECT_THAT(r.out, HasSubstr("\"verdict\":\"flat\"")) << r.out;
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  Result bad = RunCli(Server() + " loadtest --format xml");
+  EXPECT_EQ(bad.exit_code, 2);
+}
+
 TEST(CliNoServerTest, UnreachableServerIsUnavailable) {
   // Port 1 on loopback: nothing listens there.
   Result r = RunCli("--server=127.0.0.1:1 --timeout_ms=2000 health");
