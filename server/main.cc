@@ -2,6 +2,7 @@
 // reflection. CTM tables are loaded once at start and shared read-only by all
 // requests. SIGTERM/SIGINT: health turns NOT_SERVING, in-flight RPCs get
 // --drain_seconds to finish, then the server exits 0.
+#include <malloc.h>
 #include <pthread.h>
 #include <signal.h>
 
@@ -57,6 +58,10 @@ ABSL_FLAG(double, drain_seconds, 5.0,
           "On SIGTERM, time in-flight requests get to finish");
 ABSL_FLAG(int, metrics_port, 9464,
           "Port of the Prometheus /metrics endpoint (0: a free port, -1: off)");
+ABSL_FLAG(int, mmap_threshold_bytes, 128 << 10,
+          "Blocks at least this large get their own mapping, returned to the "
+          "OS when freed (glibc M_MMAP_THRESHOLD; 0: glibc's adaptive "
+          "default)");
 ABSL_FLAG(std::string, log_level, "info",
           "trace, debug, info, warn, error or off");
 
@@ -181,6 +186,14 @@ int main(int argc, char** argv) {
   const auto level = spdlog::level::from_str(absl::GetFlag(FLAGS_log_level));
   spdlog::set_level(level);
   spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%e %^%l%$ %v");
+  // A search's arena is made of 2 MiB chunks. glibc's adaptive threshold
+  // soon keeps such blocks in its per-thread heaps after they are freed, so
+  // an idle server would hold its peak memory; a fixed threshold returns a
+  // finished search's memory at once and keeps RSS equal to live memory.
+  if (const int threshold = absl::GetFlag(FLAGS_mmap_threshold_bytes);
+      threshold > 0) {
+    mallopt(M_MMAP_THRESHOLD, threshold);
+  }
   // Block the shutdown signals before gRPC starts threads, so they inherit
   // the mask and the signal goes to the waiting thread.
   sigset_t set;
