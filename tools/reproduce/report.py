@@ -27,6 +27,7 @@ import subprocess
 import sys
 import tempfile
 import time
+import traceback
 
 TIMER = "⏱"
 STRIP_RE = re.compile(TIMER + r"[^|\n]*")
@@ -915,27 +916,27 @@ class Report:
             self.eval2_setup(st, setup, res)
 
     def parse_scap(self, jpath, tpath, goal):
-        plans, values = [], {}
+        # kplan scap --format jsonl: one line per extracted plan, then a
+        # {"summary": ...} line with |A_k| per stage, V_0 (with --values) and
+        # the solve time.
+        plans, values, ak, secs = [], [], [], None
         for line in open(jpath):
-            if line.startswith("{"):
-                plans.append(json.loads(line))
-            elif "\t" in line:
-                s, v = line.split("\t")
-                values[int(s)] = float(v)
-        ak, secs, stagek = [], None, []
-        for line in open(tpath):
-            if line.startswith("|A_k| per stage:"):
-                ak = [int(x) for x in line.split(":")[1].split()]
-            m = re.match(r"solved in ([0-9.]+) s", line)
-            if m:
-                secs = float(m.group(1))
-            m = re.search(r"stage K:(.*)", line)
-            if m:
-                stagek.append([float(x) for x in m.group(1).split()])
+            if not line.startswith("{"):
+                continue
+            d = json.loads(line)
+            if "summary" in d:
+                sm = d["summary"]
+                values = sm.get("values", [])
+                ak = [int(x) for x in sm.get("admissible_sequences", [])]
+                secs = sm.get("elapsed_seconds")
+            else:
+                plans.append(d)
+        stagek = [p.get("stage_complexity", []) for p in plans]
+        values = dict(enumerate(values))
         V = [values[s] for s in range(N2 * N2)]
         out = dict(V=V, ak=ak, secs=secs, plans=[])
         for i, p in enumerate(plans):
-            pl = p["plan"]
+            pl = p
             cells = [tuple(c) for c in pl["cells"]]
             arrive = next((t for t, c in enumerate(cells) if c == goal), None)
             waits = sum(1 for t in range(len(cells) - 1)
@@ -1410,12 +1411,18 @@ class Report:
                         ("Evaluation 2", self.eval2),
                         ("Evaluation 2, soft", self.soft),
                         ("Beyond the paper", self.beyond)]
-            for name, fn in sections:
+            only = [x for x in self.args.only.split(",") if x]
+            keys = ["eval1", "eval2", "soft", "beyond"]
+            for key, (name, fn) in zip(keys, sections):
+                if only and key not in only:
+                    continue
                 t0 = time.monotonic()
                 try:
                     fn()
                 except Exception as e:  # keep the rest of the report
-                    self.w("", "**%s failed:** `%s`" % (name, e), "")
+                    traceback.print_exc()
+                    self.w("", "**%s failed:** `%s: %s`" % (
+                        name, type(e).__name__, e), "")
                     self.notes.append("%s failed: %s" % (name, e))
                 print("report: %s done in %.1f s" % (
                     name, time.monotonic() - t0), file=sys.stderr)
@@ -1472,6 +1479,9 @@ def main():
     ap.add_argument("--figdir", default="docs/reproduction")
     ap.add_argument("--work", default="", help="keep raw outputs here")
     ap.add_argument("--keep-work", action="store_true")
+    ap.add_argument("--only", default="",
+                    help="comma-separated sections to run (eval1, eval2, "
+                         "soft, beyond); the report is then partial")
     ap.add_argument("--strip", metavar="FILE",
                     help="print FILE with the timing values removed, and exit")
     args = ap.parse_args()
