@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Rebuilds the CTM tables shipped in data/ctm/ with the exact commands that
-# produced them (data/ctm/README.md lists their times). Every table is a
+# produced them (data/ctm/README.md lists their times: about 2 hours in all on
+# one core). Every table is a
 # deterministic function of its command, whatever the thread count.
 #
 #   tools/ctm/regenerate_tables.sh [KPLAN_CTM [OUT_DIR [TABLE...]]]
@@ -17,13 +18,13 @@ mkdir -p "$out"
 # name | arguments of kplan-ctm build
 TABLES=(
   "ctm-b2-d12|--states 5 --symbols 2 --exhaustive --max_steps 500 --max_length 12"
-  "ctm-b3-d12|--states 4 --symbols 3 --samples @B3@ --seed 1 --max_steps 2000 --max_length 12"
-  "ctm-b4-d12|--states 4 --symbols 4 --samples @B4@ --seed 1 --max_steps 2000 --max_length 12"
-  "ctm-b5-d12|--states 4 --symbols 5 --samples @B5@ --seed 1 --max_steps 2000 --max_length 12"
-  "ctm-b6-d11|--states 4 --symbols 6 --samples @B6@ --seed 1 --max_steps 2000 --max_length 11"
-  "ctm-b7-d11|--states 4 --symbols 7 --samples @B7@ --seed 1 --max_steps 2000 --max_length 11"
-  "ctm-b8-d11|--states 4 --symbols 8 --samples @B8@ --seed 1 --max_steps 2000 --max_length 11"
-  "ctm-b9-d11|--states 4 --symbols 9 --samples @B9@ --seed 1 --max_steps 2000 --max_length 11"
+  "ctm-b3-d12|--states 4 --symbols 3 --samples 2982739968 --seed 1 --max_steps 2000 --max_length 12"
+  "ctm-b4-d12|--states 4 --symbols 4 --samples 5563482112 --seed 1 --max_steps 2000 --max_length 12"
+  "ctm-b5-d12|--states 4 --symbols 5 --samples 13051297792 --seed 1 --max_steps 2000 --max_length 12"
+  "ctm-b6-d11|--states 4 --symbols 6 --samples 2331705344 --seed 1 --max_steps 2000 --max_length 11"
+  "ctm-b7-d11|--states 4 --symbols 7 --samples 2234908672 --seed 1 --max_steps 2000 --max_length 11"
+  "ctm-b8-d11|--states 4 --symbols 8 --samples 2162819072 --seed 1 --max_steps 2000 --max_length 11"
+  "ctm-b9-d11|--states 4 --symbols 9 --samples 1994457088 --seed 1 --max_steps 2000 --max_length 11"
 )
 
 for entry in "${TABLES[@]}"; do
