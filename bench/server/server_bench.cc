@@ -3,6 +3,7 @@
 // generated stub.
 #include <limits>
 #include <random>
+#include <thread>
 
 #include "benchmark/benchmark.h"
 #include "core/automaton/grid_world.h"
@@ -172,22 +173,38 @@ BENCHMARK(BM_CopsLoopback)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
+void RunCopsInProcess(const std::shared_ptr<const Automaton>& automaton,
+                      const std::shared_ptr<const CtmTable>& table,
+                      int64_t memory_budget) {
+  SearchOptions options;
+  options.budget.max_results = 30;
+  options.budget.max_memory_bytes = memory_budget;
+  auto search = PlanSearch::Create(automaton, table, options);
+  int64_t found = 0;
+  search.value()->Run([&](const PlanResult&) { return ++found < 30; });
+  benchmark::DoNotOptimize(found);
+}
+
+// Arg 0: room size; arg 1: 1 to run each search on a fresh thread (as a
+// server handler does), 0 on the benchmark's thread.
 void BM_CopsInProcess(benchmark::State& state) {
   static auto table = Alphabet4Table();
   auto automaton = std::make_shared<const Automaton>(*MakeGridWorld(
       Eval1(static_cast<int>(state.range(0)), GridActions::kFour)));
+  const int64_t budget = server::ServerLimits().max_memory_bytes;
   for (auto _ : state) {
-    SearchOptions options;
-    options.budget.max_results = 30;
-    auto search = PlanSearch::Create(automaton, table, options);
-    int64_t found = 0;
-    search.value()->Run([&](const PlanResult&) { return ++found < 30; });
-    benchmark::DoNotOptimize(found);
+    if (state.range(1) != 0) {
+      std::thread t([&] { RunCopsInProcess(automaton, table, budget); });
+      t.join();
+    } else {
+      RunCopsInProcess(automaton, table, budget);
+    }
   }
 }
 BENCHMARK(BM_CopsInProcess)
-    ->Arg(10)
-    ->Arg(60)
+    ->Args({10, 0})
+    ->Args({60, 0})
+    ->Args({60, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
