@@ -517,7 +517,8 @@ class Report:
             self.w("The published 4-symbol table is passed to the server as a "
                    "symlink `$WORK/tables/published-b4-d12.tsv` → `%s`, so "
                    "its name does not collide with the project's own "
-                   "`ctm-b4-d12`." % self.runner.show(self.published_src), "")
+                   "`ctm-b4-d12`." % os.path.relpath(
+                       self.published_src, self.args.repo), "")
         if "ctm-b5-d12" not in self.tables:
             self.w("**The project's 5-symbol table `ctm-b5-d12` is not in "
                    "`data/ctm/` yet**, so the paper's own setting (5 actions, "
