@@ -26,6 +26,36 @@ set(KPLAN_MODULES "complexity;ctm;automaton;planning" CACHE STRING
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
+# Sanitizer builds (see docs/reliability.md and CMakePresets.json):
+# KPLAN_SANITIZE is a -fsanitize= list, "" (the default) for none. Every
+# target, the server and CLI included, is instrumented, so integration tests
+# run the real binaries under the sanitizer too.
+set(KPLAN_SANITIZE "" CACHE STRING
+    "Sanitizers for every target: \"\", \"address,undefined\" or \"thread\"")
+if(KPLAN_SANITIZE)
+  add_compile_options(-fsanitize=${KPLAN_SANITIZE} -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${KPLAN_SANITIZE})
+  if(KPLAN_SANITIZE MATCHES "undefined")
+    # A UB report must fail the run, not scroll past.
+    add_compile_options(-fno-sanitize-recover=undefined)
+    add_link_options(-fno-sanitize-recover=undefined)
+  endif()
+endif()
+
+# Fuzz targets (tests/fuzz, libFuzzer): needs clang, e.g.
+#   cmake -S . -B build-fuzz -DKPLAN_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++-14
+# Everything is compiled with coverage instrumentation and ASan+UBSan; only
+# the fuzz targets link libFuzzer's main. See tools/fuzz.sh.
+option(KPLAN_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only)" OFF)
+if(KPLAN_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "KPLAN_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++-14)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined
+                      -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(absl CONFIG REQUIRED)
 find_package(spdlog CONFIG REQUIRED)
 if(KPLAN_BUILD_SERVICE)
@@ -52,6 +82,10 @@ if(KPLAN_BUILD_TESTS)
   find_package(GTest CONFIG REQUIRED)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(KPLAN_FUZZ AND NOT KPLAN_BUILD_TESTS)
+  # With tests on, tests/CMakeLists.txt adds it.
+  add_subdirectory(tests/fuzz ${CMAKE_BINARY_DIR}/tests/fuzz)
 endif()
 if(KPLAN_BUILD_BENCH)
   find_package(benchmark CONFIG REQUIRED)

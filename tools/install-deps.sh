@@ -6,6 +6,9 @@
 #   tools/install-deps.sh build-only   only what compiling the binaries needs
 #                                      (the Dockerfile's builder stage)
 #   tools/install-deps.sh image        also what deploy/test-image.sh needs
+#   tools/install-deps.sh fuzz         also clang and libFuzzer for
+#                                      tools/fuzz.sh (not in the default set:
+#                                      the LLVM toolchain is a large download)
 set -euo pipefail
 
 BUILD=(
@@ -17,6 +20,7 @@ TEST=(
   git libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-yaml python3-grpcio python3-protobuf nodejs
 )
+FUZZ=(clang-14 libclang-rt-14-dev libfuzzer-14-dev)
 PACKAGES=("${BUILD[@]}" "${TEST[@]}")
 # npm: Debian's nodejs needs the npm package; NodeSource's bundles npm and
 # conflicts with it.
@@ -25,7 +29,8 @@ for group in "$@"; do
   case "$group" in
     build-only) PACKAGES=("${BUILD[@]}") ;;
     image) PACKAGES+=(buildah debootstrap fuse-overlayfs uidmap) ;;
-    *) echo "install-deps: unknown group $group (known: build-only, image)" >&2
+    fuzz) PACKAGES+=("${FUZZ[@]}") ;;
+    *) echo "install-deps: unknown group $group (known: build-only, image, fuzz)" >&2
        exit 2 ;;
   esac
 done

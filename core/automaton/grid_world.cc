@@ -102,6 +102,21 @@ absl::StatusOr<Automaton> MakeGridWorld(const GridSpec& spec) {
                         Automaton::kMaxStates, spec.width, spec.height));
   }
   const int cells = spec.width * spec.height;
+  const std::vector<Move> moves = MovesOf(spec.actions);
+  const int m = static_cast<int>(moves.size());
+  // Automaton::Create() refuses a negative horizon and |S| * |A| * (T + 1) >
+  // kMaxSize, but only after this function has filled the |S| * |A| tables:
+  // refuse first, or a large room allocates gigabytes before the error.
+  if (spec.horizon < 0) {
+    return absl::InvalidArgumentError(
+        absl::StrFormat("horizon must be >= 0, got %d", spec.horizon));
+  }
+  if (int64_t{cells} * m > Automaton::kMaxSize / (int64_t{spec.horizon} + 1)) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "num_states * num_actions * (horizon + 1) must be <= %d, got %d * %d "
+        "* %d",
+        Automaton::kMaxSize, cells, m, int64_t{spec.horizon} + 1));
+  }
   std::vector<bool> blocked(cells, false);
   for (size_t i = 0; i < spec.obstacles.size(); ++i) {
     const Cell c = spec.obstacles[i];
@@ -132,8 +147,6 @@ absl::StatusOr<Automaton> MakeGridWorld(const GridSpec& spec) {
     }
     goal[GridState(spec, c)] = true;
   }
-  const std::vector<Move> moves = MovesOf(spec.actions);
-  const int m = static_cast<int>(moves.size());
   AutomatonSpec out;
   out.num_states = cells;
   out.horizon = spec.horizon;

@@ -126,6 +126,17 @@ bool IsNormalized(absl::string_view s, int alphabet) {
   return true;
 }
 
+// `s` with line breaks turned into spaces: TSV comment text must stay on
+// its '#' line, or a provenance text with a newline (a binary table's source
+// is free text) would end the comment and be read back as table rows.
+std::string OneLine(absl::string_view s) {
+  std::string out(s);
+  for (char& c : out) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
+  return out;
+}
+
 absl::StatusOr<std::string> ReadFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return absl::NotFoundError(absl::StrCat("cannot open ", path));
@@ -323,9 +334,12 @@ std::string SerializeCtmTsv(const CtmTable& table) {
       "# %s: CTM values (bits) of normalized strings, alphabet %d, lengths "
       "1..%d\n# method=%s states=%d symbols=%d samples=%d halting=%d "
       "step_limit=%d seed=%d\n",
-      table.name(), table.alphabet(), table.max_length(), p.method, p.states,
-      p.symbols, p.samples, p.halting, p.step_limit, p.seed);
-  if (!p.source.empty()) absl::StrAppend(&out, "# source: ", p.source, "\n");
+      OneLine(table.name()), table.alphabet(), table.max_length(),
+      OneLine(p.method), p.states, p.symbols, p.samples, p.halting,
+      p.step_limit, p.seed);
+  if (!p.source.empty()) {
+    absl::StrAppend(&out, "# source: ", OneLine(p.source), "\n");
+  }
   Symbol buf[NormalizedIndex::kMaxLength];
   for (int n = 1; n <= table.max_length(); ++n) {
     for (uint32_t i = 0; i < table.index().Size(n); ++i) {
@@ -338,16 +352,20 @@ std::string SerializeCtmTsv(const CtmTable& table) {
   return out;
 }
 
+absl::StatusOr<CtmTable> ParseCtmTable(absl::string_view contents,
+                                       std::string name, int tsv_alphabet) {
+  if (contents.size() >= sizeof(kMagic) &&
+      std::memcmp(contents.data(), kMagic, sizeof(kMagic)) == 0) {
+    return ParseCtmBinary(contents, std::move(name));
+  }
+  return ParseCtmTsv(contents, std::move(name), tsv_alphabet);
+}
+
 absl::StatusOr<CtmTable> LoadCtmTable(const std::string& path,
                                       int tsv_alphabet) {
   absl::StatusOr<std::string> contents = ReadFile(path);
   if (!contents.ok()) return contents.status();
-  std::string name = CtmTableNameFromPath(path);
-  if (contents->size() >= sizeof(kMagic) &&
-      std::memcmp(contents->data(), kMagic, sizeof(kMagic)) == 0) {
-    return ParseCtmBinary(*contents, std::move(name));
-  }
-  return ParseCtmTsv(*contents, std::move(name), tsv_alphabet);
+  return ParseCtmTable(*contents, CtmTableNameFromPath(path), tsv_alphabet);
 }
 
 absl::Status WriteCtmTable(const CtmTable& table, const std::string& path) {

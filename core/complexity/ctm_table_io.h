@@ -7,7 +7,7 @@
 //    + 1.
 //  * Binary (kplan's own, little-endian, versioned): see ctm_table_io.cc for
 //    the layout. Loads a million-row table in a few milliseconds.
-// LoadCtmTable() picks the format from the file's first bytes.
+// LoadCtmTable() and ParseCtmTable() pick the format from the first bytes.
 #ifndef KPLAN_CORE_COMPLEXITY_CTM_TABLE_IO_H_
 #define KPLAN_CORE_COMPLEXITY_CTM_TABLE_IO_H_
 
@@ -33,7 +33,12 @@ absl::StatusOr<CtmTable> ParseCtmTsv(absl::string_view contents,
 absl::StatusOr<CtmTable> ParseCtmBinary(absl::string_view contents,
                                         std::string name);
 
-// Reads either format; the table is named after the file.
+// Either format from bytes in memory, picked from the first bytes (the
+// binary magic, else TSV); tsv_alphabet as ParseCtmTsv's alphabet.
+absl::StatusOr<CtmTable> ParseCtmTable(absl::string_view contents,
+                                       std::string name, int tsv_alphabet = 0);
+
+// Reads either format (ParseCtmTable); the table is named after the file.
 absl::StatusOr<CtmTable> LoadCtmTable(const std::string& path,
                                       int tsv_alphabet = 0);
 

@@ -80,8 +80,13 @@ double CompletionBound::Bound(const IncrementalBdm& bdm,
     }
     if (tail_kept_) tail = table_->MinValue(static_cast<int>(rest_));
   } else if (tail_kept_) {
-    tail = p.open_length > 0 ? tail_min_[p.open_length][p.index]
-                             : table_->MinValue(static_cast<int>(rest_));
+    // A complete tail (p.length == final_length) is shorter than a block, so
+    // it is a new distinct block: its own value. tail_min_ only covers
+    // partial tails (lengths 1..rest_ - 1).
+    tail = p.open_length == rest_
+               ? table_->ValueAt(static_cast<int>(rest_), p.index)
+           : p.open_length > 0 ? tail_min_[p.open_length][p.index]
+                               : table_->MinValue(static_cast<int>(rest_));
   }
   // Future full blocks (the open one included): at least one new block, or
   // all copies of earlier ones (at most `done` copies of any block so far).

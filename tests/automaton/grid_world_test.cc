@@ -92,5 +92,21 @@ TEST(GridWorldTest, ValidationNamesFields) {
               HasSubstr("horizon must be >= 0, got -3"));
 }
 
+// Found by fuzzing: a large room with a horizon that is too long (or
+// negative) used to allocate its |S| * |A| tables (here 4 GB each) before
+// Automaton::Create() refused it.
+TEST(GridWorldTest, RefusesOversizedWorldsBeforeBuildingThem) {
+  GridSpec spec = Eval1(10000);  // 10^8 cells, 5 actions
+  spec.horizon = 35;
+  absl::StatusOr<Automaton> m = MakeGridWorld(spec);
+  EXPECT_EQ(m.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(m.status().message(),
+              HasSubstr("num_states * num_actions * (horizon + 1) must be <= "
+                        "1073741824, got 100000000 * 5 * 36"));
+  spec.horizon = -2;
+  m = MakeGridWorld(spec);
+  EXPECT_THAT(m.status().message(), HasSubstr("horizon must be >= 0, got -2"));
+}
+
 }  // namespace
 }  // namespace kplan

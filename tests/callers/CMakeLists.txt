@@ -73,3 +73,6 @@ add_test(NAME node_callers
 set_tests_properties(node_callers PROPERTIES
   FIXTURES_REQUIRED callers_node_modules
   SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS callers)
+
+# Sanitizer builds: the servers these tests start get the suite's options.
+kplan_sanitizer_env()

@@ -99,6 +99,36 @@ TEST(CtmTableTest, BinaryRoundTripKeepsValuesPresenceAndProvenance) {
   }
 }
 
+TEST(CtmTableTest, ParseCtmTablePicksTheFormatFromTheBytes) {
+  auto table = testing::MakeTestTable(2, 4);
+  auto binary = ParseCtmTable(SerializeCtmBinary(*table), "t");
+  ASSERT_TRUE(binary.ok()) << binary.status();
+  EXPECT_EQ(binary->provenance().method, "synthetic");
+  auto tsv = ParseCtmTable(kSmallTsv, "small", /*tsv_alphabet=*/3);
+  ASSERT_TRUE(tsv.ok()) << tsv.status();
+  EXPECT_EQ(tsv->alphabet(), 3);
+}
+
+// Found by fuzzing: a provenance text with a line break (free text in a
+// binary table) ended its TSV comment line, so the TSV did not parse back.
+TEST(CtmTableTest, TsvCommentsStayOnOneLine) {
+  auto values = testing::MakeTestTable(2, 3);
+  CtmProvenance provenance = values->provenance();
+  provenance.source = "line one\n0\t9\r\nline two";
+  std::vector<std::vector<double>> rows;
+  for (int n = 1; n <= 3; ++n) {
+    rows.emplace_back();
+    for (uint32_t i = 0; i < values->index().Size(n); ++i) {
+      rows.back().push_back(values->ValueAt(n, i));
+    }
+  }
+  auto table = CtmTable::FromValues("t", 2, rows, provenance);
+  ASSERT_TRUE(table.ok()) << table.status();
+  auto back = ParseCtmTsv(SerializeCtmTsv(*table), "t", 2);
+  ASSERT_TRUE(back.ok()) << back.status();
+  EXPECT_EQ(back->ValueAt(1, 0), table->ValueAt(1, 0));
+}
+
 TEST(CtmTableTest, BinaryDetectsCorruptionAndTruncation) {
   auto table = testing::MakeTestTable(3, 6);
   std::string bytes = SerializeCtmBinary(*table);

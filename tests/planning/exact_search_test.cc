@@ -146,10 +146,16 @@ TEST(CompletionBoundTest, NeverAboveAnyCompletion) {
     while (true) {
       const double k = est->EstimateUnchecked(seq);
       BdmPrefix p = bdm->Empty();
-      for (uint32_t t = 0; t < n; ++t) {
+      // Up to and including the complete sequence, where the bound is exact
+      // (a kept tail of length n % block used to be read out of range).
+      for (uint32_t t = 0; t <= n; ++t) {
         const double b = bound->Bound(*bdm, p);
         ASSERT_LE(b, k + 1e-9) << "prefix length " << t;
         ASSERT_GE(b, bdm->LowerBound(p, n));
+        if (t == n) {
+          ASSERT_NEAR(b, k, 1e-9);
+          break;
+        }
         tighter += b > bdm->LowerBound(p, n) + 1e-9;
         p = bdm->Extend(p, seq[t]);
       }

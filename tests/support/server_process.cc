@@ -13,11 +13,30 @@
 #include <sstream>
 
 #include "absl/status/status.h"
+#include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
+#include "gtest/gtest.h"
 
 namespace kplan::testing {
+namespace {
+
+// Exit status the sanitizer options of tests/CMakeLists.txt give a report.
+constexpr int kSanitizerExitCode = 66;
+
+// True if the log holds a sanitizer report ("SUMMARY: AddressSanitizer: ...",
+// LeakSanitizer, UndefinedBehaviorSanitizer, ThreadSanitizer).
+bool HasSanitizerReport(absl::string_view log) {
+  for (size_t at = log.find("SUMMARY: "); at != absl::string_view::npos;
+       at = log.find("SUMMARY: ", at + 1)) {
+    const absl::string_view line = log.substr(at, log.find('\n', at) - at);
+    if (absl::StrContains(line, "Sanitizer")) return true;
+  }
+  return false;
+}
+
+}  // namespace
 
 absl::StatusOr<std::unique_ptr<ServerProcess>> ServerProcess::Start(
     const std::string& binary, const std::vector<std::string>& flags,
@@ -102,6 +121,16 @@ int ServerProcess::Stop(int signal) {
     }
     exit_status_ =
         WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    // In sanitizer builds the server is instrumented too; a report it made
+    // (during the test or, for leaks, at exit) fails the test that ran it,
+    // whatever the test expected of the exit status.
+    const std::string log = Log();
+    if (exit_status_ == kSanitizerExitCode || HasSanitizerReport(log)) {
+      ADD_FAILURE() << "kplan-server (pid " << pid_
+                    << ") made a sanitizer report, exit status " << exit_status_
+                    << "; log:\n"
+                    << log;
+    }
   }
   return exit_status_;
 }

@@ -38,7 +38,9 @@ class ServerProcess {
   pid_t pid() const { return pid_; }
 
   // Sends `signal` and waits for the process; returns its exit status
-  // (128 + signal if a signal killed it). Idempotent.
+  // (128 + signal if a signal killed it). Idempotent. In sanitizer builds a
+  // sanitizer report in the server's log (or its exit status 66) adds a
+  // test failure.
   int Stop(int signal);
   std::string Log() const;
 

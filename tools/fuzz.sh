@@ -1,0 +1,93 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets (tests/fuzz, clang-14, ASan+UBSan) into
+# build-fuzz/ and runs each on a scratch copy of its seed corpus, so the
+# repository is never modified. Prints, per target, the executions, exec/s,
+# corpus growth and findings (crashes, leaks, timeouts, out-of-memory), and
+# exits 1 on any finding, with the input that caused it.
+#
+#   tools/fuzz.sh [--time SECONDS | --runs N] [TARGET...]
+#
+# --time: seconds per target (default 60); --runs: executions per target.
+# TARGET: automaton_spec, complexity, ctm_table, grid_world (default: all).
+# KPLAN_FUZZ_KEEP=1 keeps the scratch directory (the grown corpora).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+limit=(-max_total_time=60)
+targets=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --time) limit=(-max_total_time="$2"); shift 2 ;;
+    --runs) limit=(-runs="$2"); shift 2 ;;
+    -h|--help) sed -n '2,13p' "$0"; exit 0 ;;
+    -*) echo "fuzz: unknown option $1" >&2; exit 2 ;;
+    *) targets+=("$1"); shift ;;
+  esac
+done
+all=(automaton_spec complexity ctm_table grid_world)
+[ ${#targets[@]} -gt 0 ] || targets=("${all[@]}")
+for t in "${targets[@]}"; do
+  if [ ! -d "tests/fuzz/corpus/$t" ]; then
+    echo "fuzz: unknown target $t (known: ${all[*]})" >&2
+    exit 2
+  fi
+done
+
+./tools/install-deps.sh fuzz
+cmake --preset fuzz >/dev/null
+cmake --build --preset fuzz -j "$(nproc)"
+
+scratch=$(mktemp -d "${TMPDIR:-/tmp}/kplan-fuzz.XXXXXX")
+if [ "${KPLAN_FUZZ_KEEP:-0}" != 1 ]; then
+  trap 'rm -rf "$scratch"' EXIT
+fi
+
+# A final-stats value from a libFuzzer log ("stat::name: value").
+fuzz_stat() { sed -n "s/^stat::$1: *//p" "$2" | tail -1; }
+
+failed=0
+rows=()
+for t in "${targets[@]}"; do
+  dir="$scratch/$t"
+  mkdir -p "$dir/corpus" "$dir/artifacts"
+  cp -r "tests/fuzz/corpus/$t/." "$dir/corpus/"
+  seeds=$(find "$dir/corpus" -type f | wc -l)
+  log="$dir/fuzz.log"
+  echo "fuzz: $t (${limit[*]}, $seeds seeds)"
+  status=0
+  # -timeout: an input slower than 10 s is a finding; -rss_limit_mb bounds
+  # memory (the targets skip inputs that are valid but merely large).
+  "./build-fuzz/fuzz/fuzz_$t" "${limit[@]}" -timeout=10 -rss_limit_mb=2048 \
+    -print_final_stats=1 -artifact_prefix="$dir/artifacts/" \
+    "$dir/corpus" >"$log" 2>&1 || status=$?
+  crashes=$(find "$dir/artifacts" -name 'crash-*' | wc -l)
+  leaks=$(find "$dir/artifacts" -name 'leak-*' | wc -l)
+  other=$(find "$dir/artifacts" \( -name 'timeout-*' -o -name 'oom-*' \) | wc -l)
+  execs=$(fuzz_stat number_of_executed_units "$log")
+  rate=$(fuzz_stat average_exec_per_sec "$log")
+  units=$(find "$dir/corpus" -type f | wc -l)
+  rows+=("$(printf '%-16s %12s %9s %9s %8s %6s %14s' "$t" "${execs:-?}" \
+    "${rate:-?}" "$seeds->$units" "$crashes" "$leaks" "$other")")
+  if [ "$status" -ne 0 ] || [ "$crashes$leaks$other" != 000 ]; then
+    failed=1
+    echo "fuzz: $t FAILED (exit status $status); end of its log:" >&2
+    tail -60 "$log" >&2
+    for f in "$dir"/artifacts/*; do
+      [ -f "$f" ] || continue
+      echo "fuzz: input $(basename "$f") (base64; add it to" \
+        "tests/fuzz/corpus/$t/ once fixed):" >&2
+      base64 -w0 "$f" >&2
+      echo >&2
+    done
+  fi
+done
+
+echo
+printf '%-16s %12s %9s %9s %8s %6s %14s\n' target executions exec/s corpus \
+  crashes leaks "timeouts/ooms"
+printf '%s\n' "${rows[@]}"
+if [ "$failed" -ne 0 ]; then
+  echo "fuzz: findings above" >&2
+  exit 1
+fi
+echo "fuzz: no findings"
