@@ -67,7 +67,12 @@ test = json.load(open(sys.argv[1]))["Docker"]["config"]["Healthcheck"]["Test"]
 print(test[1] if test[0] == "CMD-SHELL" else " ".join(test[1:]))' "$work/inspect.json")
 ctr=$(buildah from "$image")
 cleanup() {
-  [ -n "${server_pid:-}" ] && kill -TERM "$server_pid" 2>/dev/null && wait "$server_pid" 2>/dev/null
+  # buildah ends the server with SIGKILL and exits 1 then; that status must
+  # not become the script's (the checks above already passed or failed).
+  if [ -n "${server_pid:-}" ]; then
+    kill -TERM "$server_pid" 2>/dev/null || true
+    wait "$server_pid" 2>/dev/null || true
+  fi
   buildah rm "$ctr" >/dev/null 2>&1 || true
 }
 trap cleanup EXIT
