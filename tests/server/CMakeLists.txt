@@ -21,6 +21,7 @@ target_compile_definitions(cli_test PRIVATE
 add_dependencies(cli_test kplan-server kplan)
 
 kplan_add_test(fault_test SOURCES fault_test.cc
+  ${PROJECT_SOURCE_DIR}/client/rss_probe.cc
   LIBS kplan_server_test_support kplan_proto)
 target_compile_definitions(fault_test PRIVATE
   KPLAN_SERVER_BINARY="$<TARGET_FILE:kplan-server>")

@@ -8,18 +8,17 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
-#include <fstream>
 #include <functional>
 #include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
 
-#include "absl/strings/numbers.h"
+#include "absl/status/statusor.h"
 #include "absl/strings/str_cat.h"
-#include "absl/strings/strip.h"
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
+#include "client/rss_probe.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "support/http_get.h"
@@ -81,19 +80,8 @@ bool WaitFor(const std::function<bool()>& condition, absl::Duration timeout) {
 
 // VmRSS of a process in bytes, -1 if unreadable.
 int64_t RssBytes(pid_t pid) {
-  std::ifstream in(absl::StrCat("/proc/", pid, "/status"));
-  std::string line;
-  while (std::getline(in, line)) {
-    absl::string_view v = line;
-    if (!absl::ConsumePrefix(&v, "VmRSS:")) continue;
-    v = absl::StripAsciiWhitespace(v);
-    absl::ConsumeSuffix(&v, "kB");
-    int64_t kib;
-    if (absl::SimpleAtoi(absl::StripAsciiWhitespace(v), &kib)) {
-      return kib * 1024;
-    }
-  }
-  return -1;
+  absl::StatusOr<double> rss = client::RssProbe::ForPid(pid).Read();
+  return rss.ok() ? static_cast<int64_t>(*rss) : -1;
 }
 
 double Metric(testing::TestServer& server, const std::string& series) {
