@@ -887,16 +887,8 @@ class Report:
             skey, preset, goal, A, B, title = setup
             for li, (role, want, lim, pred) in enumerate(limits):
                 name = "eval2-%s-%s-L%d" % (st["key"], skey, li + 1)
-                base = ["scap", "--preset", preset, "--actions", str(m),
-                        "--table", st["table"]] + ESTIMATOR + [
-                    "--stage_length", str(STAGE), "--limits", lim,
-                    "--starts", "%d,%d;%d,%d" % (A + B)]
-                out = os.path.join(self.work, name + ".jsonl")
-                r.run(base + ["--format", "jsonl", "--values", "--svg",
-                              self.fig(name + ".svg")], out)
-                txt = os.path.join(self.work, name + ".txt")
-                r.run(base + ["--format", "text"], txt)
-                res[(skey, li)] = self.parse_scap(out, txt, goal)
+                res[(skey, li)] = self.run_scap(
+                    st, m, name, preset, A, B, goal, ["--limits", lim])
         self.scap[st["key"]] = res
         # limits table + figure
         self.admissible_figure(st, levels)
@@ -916,7 +908,18 @@ class Report:
         for setup in SETUPS:
             self.eval2_setup(st, setup, res)
 
-    def parse_scap(self, jpath, tpath, goal):
+    def run_scap(self, st, m, name, preset, A, B, goal, constraint):
+        """One `kplan scap` run (jsonl, V_0 and the SVG figure), parsed."""
+        out = os.path.join(self.work, name + ".jsonl")
+        self.runner.run(
+            ["scap", "--preset", preset, "--actions", str(m),
+             "--table", st["table"]] + ESTIMATOR +
+            ["--stage_length", str(STAGE)] + constraint +
+            ["--starts", "%d,%d;%d,%d" % (A + B), "--format", "jsonl",
+             "--values", "--svg", self.fig(name + ".svg")], out)
+        return self.parse_scap(out, goal)
+
+    def parse_scap(self, jpath, goal):
         # kplan scap --format jsonl: one line per extracted plan, then a
         # {"summary": ...} line with |A_k| per stage, V_0 (with --values) and
         # the solve time.
@@ -1206,16 +1209,8 @@ class Report:
         for skey, preset, goal, A, B, title in SETUPS:
             for bi, beta in enumerate(SOFT_BETAS):
                 name = "eval2-soft-%s-%s-b%d" % (st["key"], skey, bi + 1)
-                base = ["scap", "--preset", preset, "--actions", str(m),
-                        "--table", st["table"]] + ESTIMATOR + [
-                    "--stage_length", str(STAGE), "--betas", beta,
-                    "--starts", "%d,%d;%d,%d" % (A + B)]
-                out = os.path.join(self.work, name + ".jsonl")
-                r.run(base + ["--format", "jsonl", "--values", "--svg",
-                              self.fig(name + ".svg")], out)
-                txt = os.path.join(self.work, name + ".txt")
-                r.run(base + ["--format", "text"], txt)
-                rr = self.parse_scap(out, txt, goal)
+                rr = self.run_scap(st, m, name, preset, A, B, goal,
+                                   ["--betas", beta])
                 figs.setdefault(skey, []).append((beta, name + ".svg"))
                 cells = [skey, beta]
                 stages = set()
