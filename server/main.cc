@@ -10,6 +10,7 @@
 #include <memory>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "absl/flags/flag.h"
@@ -54,6 +55,12 @@ ABSL_FLAG(int64_t, dp_cache_bytes, int64_t{256} << 20,
 ABSL_FLAG(int64_t, complexity_cache_bytes, int64_t{512} << 20,
           "Bytes of stage classes, admissible sets and bounds kept between "
           "requests");
+ABSL_FLAG(int64_t, arena_pool_bytes, int64_t{256} << 20,
+          "Bytes of freed search-tree memory kept for the next searches, which "
+          "then skip page faults (0: none)");
+ABSL_FLAG(double, arena_pool_release_seconds, 10.0,
+          "Kept search-tree memory that no search used for this long goes back "
+          "to the system");
 ABSL_FLAG(double, drain_seconds, 5.0,
           "On SIGTERM, time in-flight requests get to finish");
 ABSL_FLAG(int, metrics_port, 9464,
@@ -81,7 +88,32 @@ absl::Status LoadTables(kplan::CtmTableSet& tables) {
   return absl::OkStatus();
 }
 
+// Sizes that become size_t must not be negative (they would wrap to "no
+// limit"); the release period must be a finite, positive time.
+absl::Status CheckMemoryFlags() {
+  for (const auto& [name, value] :
+       {std::pair<const char*, int64_t>{"dp_cache_bytes",
+                                        absl::GetFlag(FLAGS_dp_cache_bytes)},
+        {"complexity_cache_bytes", absl::GetFlag(FLAGS_complexity_cache_bytes)},
+        {"arena_pool_bytes", absl::GetFlag(FLAGS_arena_pool_bytes)}}) {
+    if (value < 0) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("--", name, " must be >= 0, got ", value));
+    }
+  }
+  const double release = absl::GetFlag(FLAGS_arena_pool_release_seconds);
+  if (!(release > 0 && release <= 86400)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--arena_pool_release_seconds must be in (0, 86400], got ", release));
+  }
+  return absl::OkStatus();
+}
+
 int Run() {
+  if (absl::Status s = CheckMemoryFlags(); !s.ok()) {
+    spdlog::critical("{}", std::string(s.message()));
+    return 2;
+  }
   kplan::CtmTableSet tables;
   const absl::Time load_start = absl::Now();
   if (absl::Status s = LoadTables(tables); !s.ok()) {
@@ -114,6 +146,10 @@ int Run() {
   caches.dp_bytes = static_cast<size_t>(absl::GetFlag(FLAGS_dp_cache_bytes));
   caches.complexity_bytes =
       static_cast<size_t>(absl::GetFlag(FLAGS_complexity_cache_bytes));
+  caches.arena_pool_bytes =
+      static_cast<size_t>(absl::GetFlag(FLAGS_arena_pool_bytes));
+  caches.arena_pool_release = std::chrono::milliseconds(static_cast<int64_t>(
+      1000 * absl::GetFlag(FLAGS_arena_pool_release_seconds)));
   kplan::server::Metrics metrics;
   if (const int port = absl::GetFlag(FLAGS_metrics_port); port >= 0) {
     if (absl::Status s = metrics.Serve(absl::GetFlag(FLAGS_host), port);

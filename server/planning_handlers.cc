@@ -126,6 +126,7 @@ absl::StatusOr<PreparedSearch> PrepareSearch(
   options.beta = beta;
   options.budget = out.budget;
   SearchCaches caches;
+  caches.chunk_pool = state.chunk_pool;
   absl::StatusOr<std::shared_ptr<const DpSolution>> dp =
       CachedDp(state, out.automaton);
   if (!dp.ok()) return dp.status();

@@ -3,7 +3,10 @@
 // Loops "while the search has not stopped": each Step() expands up to
 // kCheckInterval nodes; a found sequence is written at once; a Progress
 // event goes out every `interval`; client cancellation (or the server
-// cancelling calls at shutdown) cancels the search within one step. Writes
+// cancelling calls at shutdown) cancels the search within
+// kCancelPollInterval. (The sync API's IsCancelled() plucks the call's
+// completion queue, a lock and often a futex: asked at every step it cost
+// a third of a large search's time.) Writes
 // block while the client is not reading (HTTP/2 flow control), which pauses
 // the search instead of buffering results without bound. The last event is
 // the Summary; the status says why the search stopped (see FinalStatus).
@@ -22,6 +25,8 @@
 
 namespace kplan::server {
 
+inline constexpr absl::Duration kCancelPollInterval = absl::Milliseconds(5);
+
 template <typename Response>
 grpc::Status StreamSearch(grpc::ServerContext* context, PlanSearch& search,
                           const SearchBudget& budget, absl::Duration interval,
@@ -29,6 +34,7 @@ grpc::Status StreamSearch(grpc::ServerContext* context, PlanSearch& search,
                           grpc::ServerWriter<Response>* writer, RequestLog& log,
                           Metrics* metrics, const char* method) {
   absl::Time next_progress = absl::Now() + interval;
+  absl::Time next_cancel_poll = absl::InfinitePast();
   bool client_gone = false;
   int64_t nodes_counted = 0;
   auto count_nodes = [&](int64_t nodes) {
@@ -36,7 +42,10 @@ grpc::Status StreamSearch(grpc::ServerContext* context, PlanSearch& search,
     nodes_counted = nodes;
   };
   while (true) {
-    if (context->IsCancelled()) search.Cancel();
+    if (const absl::Time now = absl::Now(); now >= next_cancel_poll) {
+      if (context->IsCancelled()) search.Cancel();
+      next_cancel_poll = now + kCancelPollInterval;
+    }
     const PlanSearch::StepStatus step = search.Step();
     if (step == PlanSearch::StepStatus::kStopped) break;
     if (step == PlanSearch::StepStatus::kSolution && !client_gone) {

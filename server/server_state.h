@@ -5,15 +5,19 @@
 #ifndef KPLAN_SERVER_SERVER_STATE_H_
 #define KPLAN_SERVER_SERVER_STATE_H_
 
+#include <chrono>
 #include <cstddef>
 #include <functional>
+#include <memory>
 
 #include "core/complexity/ctm_table_set.h"
 #include "core/planning/admissible_set.h"
+#include "core/planning/chunk_pool.h"
 #include "core/planning/completion_bound.h"
 #include "core/planning/dynamic_programming.h"
 #include "core/planning/stage_classes.h"
 #include "server/metrics.h"
+#include "server/pool_releaser.h"
 #include "server/search_slots.h"
 #include "server/server_limits.h"
 #include "server/shared_cache.h"
@@ -24,6 +28,10 @@ struct CacheSizes {
   size_t dp_bytes = size_t{256} << 20;
   // Sorted stage classes, admissible sets and completion bounds.
   size_t complexity_bytes = size_t{512} << 20;
+  // Search-tree chunks kept for reuse between searches (ChunkPool), and how
+  // often the ones no search needed meanwhile are returned to the system.
+  size_t arena_pool_bytes = size_t{256} << 20;
+  std::chrono::milliseconds arena_pool_release{10000};
 };
 
 struct ServerState {
@@ -40,7 +48,9 @@ struct ServerState {
                          Hook(metrics, "admissible_sets")),
         bound_cache(caches.complexity_bytes / 4,
                     Hook(metrics, "completion_bounds")),
-        slots(limits.max_concurrent_searches) {}
+        slots(limits.max_concurrent_searches),
+        chunk_pool(std::make_shared<ChunkPool>(caches.arena_pool_bytes)),
+        pool_releaser(chunk_pool, caches.arena_pool_release) {}
 
   const CtmTableSet* tables;
   const ServerLimits limits;
@@ -54,6 +64,9 @@ struct ServerState {
   // Keyed by table, BDM config and final length.
   SharedCache<CompletionBound> bound_cache;
   SearchSlots slots;
+  // Shared by every search's node arena.
+  std::shared_ptr<ChunkPool> chunk_pool;
+  PoolReleaser pool_releaser;
 
  private:
   static std::function<void(bool)> Hook(Metrics* metrics, const char* name) {

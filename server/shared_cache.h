@@ -6,21 +6,25 @@
 // for that one computation instead of repeating it. Errors are handed to
 // every waiter and not cached. A value larger than the whole budget is
 // returned but not kept. Safe to call from any number of threads.
+//
+// std::mutex and std::condition_variable rather than absl's: the system
+// abseil is not built with ThreadSanitizer, which then cannot see its locks,
+// while it intercepts the pthread calls beneath the std types.
 #ifndef KPLAN_SERVER_SHARED_CACHE_H_
 #define KPLAN_SERVER_SHARED_CACHE_H_
 
+#include <condition_variable>
 #include <cstdint>
 #include <functional>
 #include <list>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <utility>
 
 #include "absl/container/flat_hash_map.h"
 #include "absl/functional/function_ref.h"
 #include "absl/status/statusor.h"
-#include "absl/synchronization/mutex.h"
-#include "absl/synchronization/notification.h"
 
 namespace kplan::server {
 
@@ -49,12 +53,12 @@ class SharedCache {
     std::shared_ptr<Pending> pending;
     bool owner = false;
     {
-      absl::ReleasableMutexLock lock(&mu_);
+      std::unique_lock lock(mu_);
       if (auto it = entries_.find(key); it != entries_.end()) {
         lru_.splice(lru_.begin(), lru_, it->second.lru);
         ++hits_;
         Value value = it->second.value;
-        lock.Release();
+        lock.unlock();
         if (on_lookup_) on_lookup_(true);
         return value;
       }
@@ -70,28 +74,33 @@ class SharedCache {
     }
     if (on_lookup_) on_lookup_(!owner);
     if (!owner) {
-      pending->done.WaitForNotification();
+      std::unique_lock lock(mu_);
+      computed_.wait(lock, [&] { return pending->done; });
       return pending->result;
     }
-    pending->result = compute();
+    absl::StatusOr<Value> result = compute();
     {
-      absl::MutexLock lock(&mu_);
+      std::lock_guard lock(mu_);
       pending_.erase(key);
-      if (pending->result.ok()) Insert(key, *pending->result, bytes);
+      if (result.ok()) Insert(key, *result, bytes);
+      pending->result = result;
+      pending->done = true;
     }
-    pending->done.Notify();
-    return pending->result;
+    // One condition for all keys: computations are rare next to hits, and
+    // a waiter woken for another key just waits again.
+    computed_.notify_all();
+    return result;
   }
 
   CacheStats stats() const {
-    absl::MutexLock lock(&mu_);
+    std::lock_guard lock(mu_);
     return CacheStats{hits_, misses_, static_cast<int64_t>(entries_.size()),
                       static_cast<int64_t>(bytes_)};
   }
 
  private:
-  struct Pending {
-    absl::Notification done;
+  struct Pending {  // guarded by mu_
+    bool done = false;
     absl::StatusOr<Value> result;
   };
   struct Entry {
@@ -100,8 +109,8 @@ class SharedCache {
     std::list<std::string>::iterator lru;
   };
 
-  void Insert(const std::string& key, const Value& value, Size bytes)
-      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
+  // Requires mu_ held.
+  void Insert(const std::string& key, const Value& value, Size bytes) {
     const size_t size = bytes(*value) + key.size() + sizeof(Entry);
     if (size > max_bytes_) return;
     while (bytes_ + size > max_bytes_ && !lru_.empty()) {
@@ -117,14 +126,15 @@ class SharedCache {
 
   const size_t max_bytes_;
   const std::function<void(bool)> on_lookup_;
-  mutable absl::Mutex mu_;
-  absl::flat_hash_map<std::string, Entry> entries_ ABSL_GUARDED_BY(mu_);
-  absl::flat_hash_map<std::string, std::shared_ptr<Pending>> pending_
-      ABSL_GUARDED_BY(mu_);
-  std::list<std::string> lru_ ABSL_GUARDED_BY(mu_);  // most recent first
-  size_t bytes_ ABSL_GUARDED_BY(mu_) = 0;
-  int64_t hits_ ABSL_GUARDED_BY(mu_) = 0;
-  int64_t misses_ ABSL_GUARDED_BY(mu_) = 0;
+  mutable std::mutex mu_;
+  std::condition_variable computed_;  // a Pending became done
+  // Everything below is guarded by mu_.
+  absl::flat_hash_map<std::string, Entry> entries_;
+  absl::flat_hash_map<std::string, std::shared_ptr<Pending>> pending_;
+  std::list<std::string> lru_;  // most recent first
+  size_t bytes_ = 0;
+  int64_t hits_ = 0;
+  int64_t misses_ = 0;
 };
 
 }  // namespace kplan::server

@@ -157,15 +157,23 @@ void BM_CopsLoopback(benchmark::State& state) {
   auto& server = Server();
   const auto request = Eval1Cops(static_cast<int>(state.range(0)), 30);
   int64_t solutions = 0;
+  int64_t nodes = 0;
   for (auto _ : state) {
     grpc::ClientContext context;
     auto reader = server.stub->Cops(&context, request);
     v1::CopsResponse event;
-    while (reader->Read(&event)) solutions += event.has_solution();
+    while (reader->Read(&event)) {
+      solutions += event.has_solution();
+      if (event.has_summary()) {
+        nodes += event.summary().progress().nodes_expanded();
+      }
+    }
     if (!reader->Finish().ok()) state.SkipWithError("Cops failed");
   }
   state.counters["solutions"] =
       benchmark::Counter(solutions, benchmark::Counter::kAvgIterations);
+  state.counters["nodes"] =
+      benchmark::Counter(nodes, benchmark::Counter::kAvgIterations);
 }
 BENCHMARK(BM_CopsLoopback)
     ->Arg(10)
@@ -173,16 +181,22 @@ BENCHMARK(BM_CopsLoopback)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
-void RunCopsInProcess(const std::shared_ptr<const Automaton>& automaton,
-                      const std::shared_ptr<const CtmTable>& table,
-                      int64_t memory_budget) {
+int64_t RunCopsInProcess(const std::shared_ptr<const Automaton>& automaton,
+                         const std::shared_ptr<const CtmTable>& table,
+                         int64_t memory_budget) {
   SearchOptions options;
   options.budget.max_results = 30;
   options.budget.max_memory_bytes = memory_budget;
-  auto search = PlanSearch::Create(automaton, table, options);
+  // The server's default pool, so both sides reuse warm search memory.
+  static auto* pool = new std::shared_ptr<ChunkPool>(
+      std::make_shared<ChunkPool>(server::CacheSizes().arena_pool_bytes));
+  SearchCaches caches;
+  caches.chunk_pool = *pool;
+  auto search = PlanSearch::Create(automaton, table, options, caches);
   int64_t found = 0;
   search.value()->Run([&](const PlanResult&) { return ++found < 30; });
   benchmark::DoNotOptimize(found);
+  return search.value()->stats().nodes_expanded;
 }
 
 // Arg 0: room size; arg 1: 1 to run each search on a fresh thread (as a
@@ -192,14 +206,18 @@ void BM_CopsInProcess(benchmark::State& state) {
   auto automaton = std::make_shared<const Automaton>(*MakeGridWorld(
       Eval1(static_cast<int>(state.range(0)), GridActions::kFour)));
   const int64_t budget = server::ServerLimits().max_memory_bytes;
+  int64_t nodes = 0;
   for (auto _ : state) {
     if (state.range(1) != 0) {
-      std::thread t([&] { RunCopsInProcess(automaton, table, budget); });
+      std::thread t(
+          [&] { nodes += RunCopsInProcess(automaton, table, budget); });
       t.join();
     } else {
-      RunCopsInProcess(automaton, table, budget);
+      nodes += RunCopsInProcess(automaton, table, budget);
     }
   }
+  state.counters["nodes"] =
+      benchmark::Counter(nodes, benchmark::Counter::kAvgIterations);
 }
 BENCHMARK(BM_CopsInProcess)
     ->Args({10, 0})

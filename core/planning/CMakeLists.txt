@@ -1,6 +1,7 @@
 target_sources(kplan_core PRIVATE
   admissible_set.cc
   brute_force.cc
+  chunk_pool.cc
   completion_bound.cc
   dynamic_programming.cc
   node_arena.cc

@@ -1,29 +1,34 @@
 #include "core/planning/node_arena.h"
 
-#if defined(__linux__)
-#include <sys/mman.h>
-#endif
-
 namespace kplan {
 
-NodeArena::Chunk NodeArena::NewChunk() {
-  void* p = std::aligned_alloc(kChunkBytes, kChunkBytes);
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-  if (p != nullptr) madvise(p, kChunkBytes, MADV_HUGEPAGE);
-#endif
-  return Chunk(p);
+NodeArena::~NodeArena() {
+  for (void* p : nodes_) Release(p);
+  for (void* p : payload_) Release(p);
+}
+
+void* NodeArena::NewChunk() {
+  return pool_ != nullptr ? pool_->Take() : ChunkPool::Allocate();
+}
+
+void NodeArena::Release(void* chunk) {
+  if (pool_ != nullptr) {
+    pool_->Give(chunk);
+  } else {
+    ChunkPool::Free(chunk);
+  }
 }
 
 bool NodeArena::Grow() {
   if (capacity() + kNodesPerChunk > kMaxNodes) return false;
-  Chunk chunk = NewChunk();
+  void* chunk = NewChunk();
   if (chunk == nullptr) return false;
-  nodes_.push_back(std::move(chunk));
+  nodes_.push_back(chunk);
   while (with_payload_ &&
          payload_.size() * size_t{kPayloadPerChunk} < capacity()) {
-    Chunk p = NewChunk();
+    void* p = NewChunk();
     if (p == nullptr) return false;
-    payload_.push_back(std::move(p));
+    payload_.push_back(p);
   }
   return true;
 }

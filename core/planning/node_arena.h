@@ -6,7 +6,8 @@
 // rides along (the Psi solver's reward lost so far). Storage is a list of
 // 2 MiB chunks (52,428 nodes each; on Linux advised as transparent huge
 // pages, which cuts page faults), so growing never moves or copies nodes and
-// the bytes reserved exceed the bytes used by less than one chunk.
+// the bytes reserved exceed the bytes used by less than one chunk. Chunks
+// come from, and return to, an optional ChunkPool shared across searches.
 //
 // Not thread-safe.
 #ifndef KPLAN_CORE_PLANNING_NODE_ARENA_H_
@@ -20,6 +21,7 @@
 #include <vector>
 
 #include "core/complexity/incremental_bdm.h"
+#include "core/planning/chunk_pool.h"
 
 namespace kplan {
 
@@ -37,13 +39,19 @@ static_assert(std::is_trivially_copyable_v<SearchNode>);
 
 class NodeArena {
  public:
-  static constexpr size_t kChunkBytes = size_t{2} << 20;
+  static constexpr size_t kChunkBytes = ChunkPool::kChunkBytes;
   static constexpr uint32_t kNodesPerChunk = kChunkBytes / sizeof(SearchNode);
   static constexpr uint32_t kPayloadPerChunk = kChunkBytes / sizeof(double);
   // Largest number of nodes (indices stay below SearchNode::kNoParent).
   static constexpr uint64_t kMaxNodes = uint64_t{0xFFFFFFFFu} - kNodesPerChunk;
 
-  explicit NodeArena(bool with_payload) : with_payload_(with_payload) {}
+  // pool: where chunks come from and go back to (nullptr: the heap); must
+  // outlive the arena.
+  NodeArena(bool with_payload, ChunkPool* pool)
+      : with_payload_(with_payload), pool_(pool) {}
+  ~NodeArena();
+  NodeArena(const NodeArena&) = delete;
+  NodeArena& operator=(const NodeArena&) = delete;
 
   size_t size() const { return size_; }
   size_t capacity() const { return nodes_.size() * size_t{kNodesPerChunk}; }
@@ -66,30 +74,29 @@ class NodeArena {
     return id;
   }
   SearchNode& operator[](uint32_t id) {
-    return reinterpret_cast<SearchNode*>(
-        nodes_[id / kNodesPerChunk].get())[id % kNodesPerChunk];
+    return static_cast<SearchNode*>(
+        nodes_[id / kNodesPerChunk])[id % kNodesPerChunk];
   }
   const SearchNode& operator[](uint32_t id) const {
-    return reinterpret_cast<const SearchNode*>(
-        nodes_[id / kNodesPerChunk].get())[id % kNodesPerChunk];
+    return static_cast<const SearchNode*>(
+        nodes_[id / kNodesPerChunk])[id % kNodesPerChunk];
   }
   // REQUIRES: constructed with_payload, id < capacity().
   double& payload(uint32_t id) {
-    return reinterpret_cast<double*>(
-        payload_[id / kPayloadPerChunk].get())[id % kPayloadPerChunk];
+    return static_cast<double*>(
+        payload_[id / kPayloadPerChunk])[id % kPayloadPerChunk];
   }
 
  private:
-  struct Free {
-    void operator()(void* p) const { std::free(p); }
-  };
-  using Chunk = std::unique_ptr<void, Free>;
-  static Chunk NewChunk();
+  void* NewChunk();
+  // Returns a chunk to the pool or the heap.
+  void Release(void* chunk);
 
-  bool with_payload_;
+  const bool with_payload_;
+  ChunkPool* const pool_;
   size_t size_ = 0;
-  std::vector<Chunk> nodes_;
-  std::vector<Chunk> payload_;
+  std::vector<void*> nodes_;  // owned chunks
+  std::vector<void*> payload_;
 };
 
 }  // namespace kplan

@@ -121,7 +121,8 @@ PlanSearch::PlanSearch(std::shared_ptr<const Automaton> automaton,
                        ? ~uint64_t{0}
                        : (uint64_t{1} << automaton_->num_actions()) - 1),
       beta_(options_.mode == SearchMode::kPsi ? options_.beta : 0.0),
-      nodes_(options_.mode == SearchMode::kPsi),
+      chunk_pool_(std::move(caches.chunk_pool)),
+      nodes_(options_.mode == SearchMode::kPsi, chunk_pool_.get()),
       start_time_(absl::Now()) {
   nodes_.Grow();
   const uint32_t root =

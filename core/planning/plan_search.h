@@ -47,6 +47,7 @@
 #include "core/complexity/bdm.h"
 #include "core/complexity/ctm_table.h"
 #include "core/complexity/incremental_bdm.h"
+#include "core/planning/chunk_pool.h"
 #include "core/planning/completion_bound.h"
 #include "core/planning/dynamic_programming.h"
 #include "core/planning/node_arena.h"
@@ -74,6 +75,8 @@ struct SearchCaches {
   std::shared_ptr<const DpSolution> dp;
   // kCopsExact and kPsi; must match the table, config and T + 1.
   std::shared_ptr<const CompletionBound> bound;
+  // Where the node arena's chunks come from and return to (null: the heap).
+  std::shared_ptr<ChunkPool> chunk_pool;
 };
 
 class PlanSearch {
@@ -132,7 +135,8 @@ class PlanSearch {
   uint64_t all_actions_;
   double beta_;
 
-  NodeArena nodes_;  // kPsi: payload = reward lost so far
+  std::shared_ptr<ChunkPool> chunk_pool_;  // declared first: outlives nodes_
+  NodeArena nodes_;                        // kPsi: payload = reward lost so far
   OpenList open_;
   PlanResult solution_;
 

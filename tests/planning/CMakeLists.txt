@@ -1,5 +1,6 @@
 kplan_add_test(planning_test
   SOURCES
+    chunk_pool_test.cc
     cops_vector_test.cc
     dynamic_programming_test.cc
     exact_search_test.cc

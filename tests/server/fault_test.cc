@@ -172,9 +172,12 @@ TEST(FaultTest, CancellationStormFreesSearchesAndMemory) {
   // glibc's dynamic mmap threshold keeps freed 2 MiB search chunks in its
   // per-thread arenas (RSS then wanders by ~100 MiB with no leak); a fixed
   // threshold makes each chunk an mmap returned on free, so the server's
-  // RSS tracks live memory and a leaked arena shows at once.
+  // RSS tracks live memory and a leaked arena shows at once. No chunk pool
+  // either (it would keep up to its size by design; the next test checks
+  // that it gives memory back).
   setenv("GLIBC_TUNABLES", "glibc.malloc.mmap_threshold=131072", 0);
-  testing::TestServer server({"--max_concurrent_searches=64"});
+  testing::TestServer server(
+      {"--max_concurrent_searches=64", "--arena_pool_bytes=0"});
   unsetenv("GLIBC_TUNABLES");
   ASSERT_TRUE(server.ok());
   constexpr int kCancels = 50, kExpiries = 14;
@@ -216,6 +219,41 @@ TEST(FaultTest, CancellationStormFreesSearchesAndMemory) {
   const grpc::Status s = SmallCops(server, &solutions);
   EXPECT_TRUE(s.ok()) << s.error_message();
   EXPECT_EQ(solutions, 5);
+}
+
+// The chunk pool keeps a finished search's arena for the next search, and
+// returns what no search needed for a whole release interval.
+TEST(FaultTest, IdleSearchMemoryGoesBackToTheSystem) {
+  if (kSanitized) GTEST_SKIP() << "RSS is not live memory under sanitizers";
+  testing::TestServer server(
+      {"--arena_pool_bytes=268435456", "--arena_pool_release_seconds=0.2"});
+  ASSERT_TRUE(server.ok());
+  const int64_t rss_before = RssBytes(server.process().pid());
+  // Stops at its 96 MiB memory budget, having filled about 90 MiB of arena.
+  v1::CopsRequest request = BigCops(60, 100000, 1000);
+  request.mutable_budget()->set_max_memory_bytes(96 * kMiB);
+  grpc::ClientContext context;
+  context.set_deadline(In(absl::Seconds(120)));
+  auto reader = server.stub().Cops(&context, request);
+  v1::CopsResponse event;
+  int64_t arena = 0;
+  while (reader->Read(&event)) {
+    if (event.has_summary()) arena = event.summary().progress().memory_bytes();
+  }
+  EXPECT_EQ(reader->Finish().error_code(),
+            grpc::StatusCode::RESOURCE_EXHAUSTED);
+  ASSERT_GE(arena, 64 * kMiB);
+  // Within a few release intervals the server is back near where it started
+  // (the DP cache and allocator noise stay).
+  int64_t rss = 0;
+  EXPECT_TRUE(WaitFor(
+      [&] {
+        rss = RssBytes(server.process().pid());
+        return rss - rss_before < 32 * kMiB;
+      },
+      absl::Seconds(20)))
+      << "RSS " << rss / kMiB << " MiB, started at " << rss_before / kMiB
+      << " MiB, search used " << arena / kMiB << " MiB";
 }
 
 // ---------------------------------------------------------------------------

@@ -227,7 +227,9 @@ TEST_F(PlanningRpcTest, PlanOrdersByObjective) {
   for (size_t i = 0; i < found.size(); ++i) {
     EXPECT_NEAR(found[i].objective(),
                 found[i].reward() - 0.02 * found[i].complexity(), 1e-9);
-    if (i > 0) EXPECT_GE(found[i - 1].objective(), found[i].objective() - 1e-9);
+    if (i > 0) {
+      EXPECT_GE(found[i - 1].objective(), found[i].objective() - 1e-9);
+    }
   }
 }
 

@@ -1,0 +1,143 @@
+// SharedCache: one computation per key however many threads ask, errors
+// handed to every waiter and not cached, LRU eviction within the byte budget.
+#include "server/shared_cache.h"
+
+#include <atomic>
+#include <condition_variable>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "gtest/gtest.h"
+
+namespace kplan::server {
+namespace {
+
+using Cache = SharedCache<std::string>;
+
+size_t Length(const std::string& s) { return s.size(); }
+
+absl::StatusOr<Cache::Value> Get(Cache& cache, const std::string& key,
+                                 int* computations) {
+  return cache.GetOrCompute(
+      key,
+      [&]() -> absl::StatusOr<Cache::Value> {
+        ++*computations;
+        return std::make_shared<const std::string>("value of " + key);
+      },
+      Length);
+}
+
+TEST(SharedCacheTest, ComputesOnceAndThenHits) {
+  Cache cache(1 << 20);
+  int computations = 0;
+  auto first = Get(cache, "a", &computations);
+  auto second = Get(cache, "a", &computations);
+  ASSERT_TRUE(first.ok() && second.ok());
+  EXPECT_EQ(computations, 1);
+  EXPECT_EQ(first->get(), second->get());
+  EXPECT_EQ(**first, "value of a");
+  CacheStats stats = cache.stats();
+  EXPECT_EQ(stats.hits, 1);
+  EXPECT_EQ(stats.misses, 1);
+  EXPECT_EQ(stats.entries, 1);
+}
+
+// Every thread asks while the one computation is held open, so all but the
+// owner must find it pending and wait for it.
+TEST(SharedCacheTest, ConcurrentCallersShareOneComputation) {
+  constexpr int kThreads = 8;
+  std::mutex mu;
+  std::condition_variable cv;
+  int lookups = 0;
+  Cache cache(1 << 20, [&](bool) {
+    std::lock_guard lock(mu);
+    ++lookups;
+    cv.notify_all();
+  });
+  std::atomic<int> computations = 0;
+  std::vector<Cache::Value> results(kThreads);
+  std::vector<std::thread> threads;
+  for (int i = 0; i < kThreads; ++i) {
+    threads.emplace_back([&, i] {
+      auto value = cache.GetOrCompute(
+          "k",
+          [&]() -> absl::StatusOr<Cache::Value> {
+            ++computations;
+            std::unique_lock lock(mu);
+            cv.wait(lock, [&] { return lookups == kThreads; });
+            return std::make_shared<const std::string>("v");
+          },
+          Length);
+      ASSERT_TRUE(value.ok());
+      results[i] = *value;
+    });
+  }
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(computations.load(), 1);
+  for (const auto& r : results) EXPECT_EQ(r.get(), results[0].get());
+  EXPECT_EQ(cache.stats().misses, 1);
+  EXPECT_EQ(cache.stats().hits, kThreads - 1);
+}
+
+TEST(SharedCacheTest, ErrorsReachTheCallerAndAreNotCached) {
+  Cache cache(1 << 20);
+  int computations = 0;
+  auto fail = [&]() -> absl::StatusOr<Cache::Value> {
+    ++computations;
+    return absl::InvalidArgumentError("bad key");
+  };
+  auto first = cache.GetOrCompute("k", fail, Length);
+  auto second = cache.GetOrCompute("k", fail, Length);
+  EXPECT_EQ(first.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(second.status().message(), "bad key");
+  EXPECT_EQ(computations, 2);
+  EXPECT_EQ(cache.stats().entries, 0);
+}
+
+TEST(SharedCacheTest, EvictsLeastRecentlyUsedWithinBudget) {
+  // An entry costs its value, its key and some bookkeeping: a budget that
+  // holds two 1000-byte values but not three.
+  constexpr size_t kBudget = 2500;
+  Cache cache(kBudget);
+  auto put = [&](const std::string& key) {
+    return cache.GetOrCompute(
+        key,
+        []() -> absl::StatusOr<Cache::Value> {
+          return std::make_shared<const std::string>(1000, 'x');
+        },
+        Length);
+  };
+  ASSERT_TRUE(put("a").ok());
+  ASSERT_TRUE(put("b").ok());
+  ASSERT_TRUE(put("a").ok());  // "a" is now the most recent
+  ASSERT_TRUE(put("c").ok());  // evicts "b"
+  EXPECT_EQ(cache.stats().entries, 2);
+  EXPECT_LE(cache.stats().bytes, static_cast<int64_t>(kBudget));
+  int computations = 0;
+  ASSERT_TRUE(Get(cache, "a", &computations).ok());
+  EXPECT_EQ(computations, 0) << "a was used more recently than b";
+  ASSERT_TRUE(Get(cache, "b", &computations).ok());
+  EXPECT_EQ(computations, 1) << "b should have been evicted";
+}
+
+TEST(SharedCacheTest, ValueLargerThanBudgetIsReturnedButNotKept) {
+  Cache cache(64);
+  int computations = 0;
+  auto big = cache.GetOrCompute(
+      "big",
+      [&]() -> absl::StatusOr<Cache::Value> {
+        ++computations;
+        return std::make_shared<const std::string>(1000, 'y');
+      },
+      Length);
+  ASSERT_TRUE(big.ok());
+  EXPECT_EQ((*big)->size(), 1000u);
+  EXPECT_EQ(cache.stats().entries, 0);
+  EXPECT_EQ(cache.stats().bytes, 0);
+}
+
+}  // namespace
+}  // namespace kplan::server
