@@ -5,25 +5,31 @@
 # corpus growth and findings (crashes, leaks, timeouts, out-of-memory), and
 # exits 1 on any finding, with the input that caused it.
 #
-#   tools/fuzz.sh [--time SECONDS | --runs N] [TARGET...]
+#   tools/fuzz.sh [--time SECONDS | --runs N] [--jobs N] [TARGET...]
 #
-# --time: seconds per target (default 60); --runs: executions per target.
+# --time: seconds per target (default 60); --runs: executions per target;
+# --jobs: targets fuzzed at once (default: the number of cores).
 # TARGET: automaton_spec, complexity, ctm_table, grid_world (default: all).
 # KPLAN_FUZZ_KEEP=1 keeps the scratch directory (the grown corpora).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 limit=(-max_total_time=60)
+jobs=$(nproc)
 targets=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --time) limit=(-max_total_time="$2"); shift 2 ;;
     --runs) limit=(-runs="$2"); shift 2 ;;
+    --jobs) jobs="$2"; shift 2 ;;
     -h|--help) sed -n '2,13p' "$0"; exit 0 ;;
     -*) echo "fuzz: unknown option $1" >&2; exit 2 ;;
     *) targets+=("$1"); shift ;;
   esac
 done
+case "$jobs" in
+  ''|*[!0-9]*|0) echo "fuzz: --jobs wants a positive integer, got '$jobs'" >&2; exit 2 ;;
+esac
 all=(automaton_spec complexity ctm_table grid_world)
 [ ${#targets[@]} -gt 0 ] || targets=("${all[@]}")
 for t in "${targets[@]}"; do
@@ -45,40 +51,65 @@ fi
 # A final-stats value from a libFuzzer log ("stat::name: value").
 fuzz_stat() { sed -n "s/^stat::$1: *//p" "$2" | tail -1; }
 
-failed=0
-rows=()
-for t in "${targets[@]}"; do
-  dir="$scratch/$t"
+# Runs one target; writes its table row to $dir/row and its findings to
+# $dir/report (empty when there are none).
+fuzz_one() {
+  local t="$1" dir="$scratch/$1"
   mkdir -p "$dir/corpus" "$dir/artifacts"
   cp -r "tests/fuzz/corpus/$t/." "$dir/corpus/"
+  local seeds log status=0
   seeds=$(find "$dir/corpus" -type f | wc -l)
   log="$dir/fuzz.log"
   echo "fuzz: $t (${limit[*]}, $seeds seeds)"
-  status=0
   # -timeout: an input slower than 10 s is a finding; -rss_limit_mb bounds
   # memory (the targets skip inputs that are valid but merely large).
   "./build-fuzz/fuzz/fuzz_$t" "${limit[@]}" -timeout=10 -rss_limit_mb=2048 \
     -print_final_stats=1 -artifact_prefix="$dir/artifacts/" \
     "$dir/corpus" >"$log" 2>&1 || status=$?
+  local crashes leaks other execs rate units
   crashes=$(find "$dir/artifacts" -name 'crash-*' | wc -l)
   leaks=$(find "$dir/artifacts" -name 'leak-*' | wc -l)
   other=$(find "$dir/artifacts" \( -name 'timeout-*' -o -name 'oom-*' \) | wc -l)
   execs=$(fuzz_stat number_of_executed_units "$log")
   rate=$(fuzz_stat average_exec_per_sec "$log")
   units=$(find "$dir/corpus" -type f | wc -l)
-  rows+=("$(printf '%-16s %12s %9s %9s %8s %6s %14s' "$t" "${execs:-?}" \
-    "${rate:-?}" "$seeds->$units" "$crashes" "$leaks" "$other")")
+  printf '%-16s %12s %9s %9s %8s %6s %14s\n' "$t" "${execs:-?}" \
+    "${rate:-?}" "$seeds->$units" "$crashes" "$leaks" "$other" >"$dir/row"
+  : >"$dir/report"
   if [ "$status" -ne 0 ] || [ "$crashes$leaks$other" != 000 ]; then
+    {
+      echo "fuzz: $t FAILED (exit status $status); end of its log:"
+      tail -60 "$log"
+      for f in "$dir"/artifacts/*; do
+        [ -f "$f" ] || continue
+        echo "fuzz: input $(basename "$f") (base64; add it to" \
+          "tests/fuzz/corpus/$t/ once fixed):"
+        base64 -w0 "$f"
+        echo
+      done
+    } >"$dir/report"
+  fi
+}
+
+# At most $jobs targets at once (each libFuzzer run is one process).
+running=0
+for t in "${targets[@]}"; do
+  if [ "$running" -ge "$jobs" ]; then
+    wait -n
+    running=$((running - 1))
+  fi
+  fuzz_one "$t" &
+  running=$((running + 1))
+done
+wait
+
+failed=0
+rows=()
+for t in "${targets[@]}"; do
+  rows+=("$(cat "$scratch/$t/row")")
+  if [ -s "$scratch/$t/report" ]; then
     failed=1
-    echo "fuzz: $t FAILED (exit status $status); end of its log:" >&2
-    tail -60 "$log" >&2
-    for f in "$dir"/artifacts/*; do
-      [ -f "$f" ] || continue
-      echo "fuzz: input $(basename "$f") (base64; add it to" \
-        "tests/fuzz/corpus/$t/ once fixed):" >&2
-      base64 -w0 "$f" >&2
-      echo >&2
-    done
+    cat "$scratch/$t/report" >&2
   fi
 done
 

@@ -1,5 +1,6 @@
 #include "core/automaton/automaton.h"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -64,6 +65,10 @@ absl::StatusOr<Automaton> Automaton::Create(AutomatonSpec spec) {
   m.horizon_ = spec.horizon;
   m.start_state_ = static_cast<StateId>(spec.start_state);
   m.next_.resize(layers);
+  // Sum over the steps of each step's largest |reward|: it bounds every
+  // value the DP forms, so if it is finite no value can overflow to inf
+  // (where best - tolerance * |best| would be NaN and Pi empty).
+  double reward_bound = 0;
   for (int64_t t = 0; t < layers; ++t) {
     const std::vector<int64_t>& next = spec.next[t];
     const std::vector<double>& reward = spec.reward[t];
@@ -91,6 +96,17 @@ absl::StatusOr<Automaton> Automaton::Create(AutomatonSpec spec) {
       }
       m.next_[t][i] = static_cast<StateId>(next[i]);
     }
+    double largest = 0;
+    for (double r : reward) largest = std::max(largest, std::fabs(r));
+    reward_bound +=
+        layers == 1 ? largest * static_cast<double>(spec.horizon + 1) : largest;
+  }
+  if (!std::isfinite(reward_bound)) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "reward: the largest |reward| of each step, summed over the %d steps, "
+        "overflows a double; scale the rewards down so every total reward is "
+        "finite",
+        spec.horizon + 1));
   }
   m.reward_ = std::move(spec.reward);
   m.action_names_ = std::move(spec.action_names);

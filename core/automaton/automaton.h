@@ -46,7 +46,8 @@ class Automaton {
   // > kMaxStates; no actions or more than kMaxActions; an empty or duplicate
   // action name; horizon < 0; start_state out of range; a layer count other
   // than 1 or horizon + 1; a layer of the wrong size; a next state out of
-  // range; a non-finite reward; |S| * |A| * (T + 1) > kMaxSize.
+  // range; a non-finite reward, or rewards whose largest total over the
+  // horizon overflows a double; |S| * |A| * (T + 1) > kMaxSize.
   static absl::StatusOr<Automaton> Create(AutomatonSpec spec);
 
   int num_states() const { return num_states_; }

@@ -8,12 +8,14 @@ data:
   FLAGS_port: "50051"
   FLAGS_metrics_port: "9464"
   FLAGS_max_concurrent_searches: "4"
-  # Memory: 4 searches x 256 MiB + caches (128 + 256 MiB) + tables (~60 MiB)
-  # stays below the container's 2Gi limit, so a search hits its budget
-  # (RESOURCE_EXHAUSTED) before the pod is OOM-killed.
+  # Memory: 4 searches x 256 MiB + caches (128 + 256 MiB) + kept search
+  # chunks (256 MiB) + tables (~60 MiB) stays below the container's 2Gi
+  # limit, so a search hits its budget (RESOURCE_EXHAUSTED) before the pod
+  # is OOM-killed.
   FLAGS_max_memory_bytes: "268435456"
   FLAGS_dp_cache_bytes: "134217728"
   FLAGS_complexity_cache_bytes: "268435456"
+  FLAGS_arena_pool_bytes: "268435456"
   FLAGS_log_level: "info"
   # In-flight requests get this long after SIGTERM; keep it below
   # terminationGracePeriodSeconds minus the preStop delay.

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/planning/dynamic_programming.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
@@ -84,6 +85,10 @@ TEST(AutomatonTest, ErrorsNameTheFieldAndValue) {
        "reward must have as many layers as next (1), got 0"},
       {[](AutomatonSpec& s) { s.horizon = 1 << 29; },
        "num_states * num_actions * (horizon + 1) must be <="},
+      // Finite, but four steps of 1e308 overflow: the DP would see inf.
+      {[](AutomatonSpec& s) { s.reward[0][1] = 1e308; },
+       "reward: the largest |reward| of each step, summed over the 4 steps, "
+       "overflows"},
   };
   for (const Case& c : cases) {
     AutomatonSpec spec = TwoStates(3);
@@ -92,6 +97,23 @@ TEST(AutomatonTest, ErrorsNameTheFieldAndValue) {
     ASSERT_FALSE(m.ok()) << c.message;
     EXPECT_EQ(m.status().code(), absl::StatusCode::kInvalidArgument);
     EXPECT_THAT(m.status().message(), HasSubstr(c.message));
+  }
+}
+
+// The largest rewards whose totals stay finite are accepted, and the DP then
+// finds every optimal action (its tolerance test needs a finite best value).
+TEST(AutomatonTest, HugeRewardsWithFiniteTotalsAreAccepted) {
+  AutomatonSpec spec = TwoStates(3);
+  spec.reward[0] = {4e307, -4e307, 4e307, 0};
+  absl::StatusOr<Automaton> m = Automaton::Create(spec);
+  ASSERT_TRUE(m.ok()) << m.status();
+  absl::StatusOr<DpSolution> dp = DpSolution::Solve(*m);
+  ASSERT_TRUE(dp.ok()) << dp.status();
+  EXPECT_DOUBLE_EQ(dp->Value(0, 0), 1.6e308);  // flip, then stay in state 1
+  for (int t = 0; t <= 3; ++t) {
+    for (StateId s = 0; s < 2; ++s) {
+      EXPECT_NE(dp->OptimalMask(t, s), 0u) << "t " << t << ", s " << s;
+    }
   }
 }
 

@@ -120,6 +120,18 @@ class DeployFilesTest(unittest.TestCase):
                 self.assertTrue(key.startswith("FLAGS_"))
                 self.assertIn(key[len("FLAGS_"):], read_from_env)
 
+    def test_memory_bounds_fit_the_container_limit(self):
+        # What the server can hold at once: every search at its budget, both
+        # caches full, the kept search chunks, and the shipped tables.
+        f = self.flags
+        held = (int(f["FLAGS_max_concurrent_searches"]) * int(f["FLAGS_max_memory_bytes"])
+                + int(f["FLAGS_dp_cache_bytes"]) + int(f["FLAGS_complexity_cache_bytes"])
+                + int(f["FLAGS_arena_pool_bytes"]))
+        tables = sum(p.stat().st_size for p in (ROOT / "data" / "ctm").glob("*.kctm"))
+        limit = self.container["resources"]["limits"]["memory"]
+        self.assertTrue(limit.endswith("Gi"), limit)
+        self.assertLess(held + tables, int(limit[:-2]) << 30)
+
     def test_selectors_and_targets_match(self):
         labels = self.deployment["spec"]["template"]["metadata"]["labels"]
         for kind, name in (("Service", "kplan"), ("Service", "kplan-headless")):

@@ -114,7 +114,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
                                           : Partition::kCorrelated;
   // Mostly valid values, one past each edge now and then.
   config.block = in.RangeOrAny(0, table->max_length() + 1);
-  config.min_length = in.RangeOrAny(0, config.block + 1);
+  // (block may be any int here, INT_MAX included: no block + 1.)
+  config.min_length = in.RangeOrAny(
+      0, config.block < table->max_length() + 1 ? config.block + 1
+                                                : table->max_length() + 2);
   config.shift = in.RangeOrAny(0, 20);
   // Symbol mode: in range of the table's alphabet, or any digit 0..9 (so
   // some are outside it), or raw bytes.

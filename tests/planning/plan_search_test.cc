@@ -173,7 +173,7 @@ TEST(PlanSearchTest, Validation) {
   auto other = MakeGrid(Eval1(5, GridActions::kFive));
   auto dp = std::make_shared<const DpSolution>(*DpSolution::Solve(*other));
   EXPECT_THAT(PlanSearch::Create(m, table, Options(SearchMode::kCopsPaper, 1),
-                                 SearchCaches{.dp = dp})
+                                 SearchCaches{dp, nullptr, nullptr})
                   .status()
                   .message(),
               HasSubstr("dp must be solved for this automaton"));

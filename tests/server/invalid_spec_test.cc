@@ -188,6 +188,18 @@ std::vector<Case> Catalogue() {
        },
        kInvalid,
        {"automaton.inline.reward[0][2]", "finite"}},
+      {"inline: rewards whose total overflows",
+       Rpc::kCops,
+       [](C& c, P&, S&) {
+         *c.mutable_automaton()->mutable_inline_() = Chain();
+         c.mutable_automaton()
+             ->mutable_inline_()
+             ->mutable_reward(0)
+             ->set_values(1, 1e308);
+       },
+       kInvalid,
+       {"automaton.inline.reward: the largest |reward|", "5 steps",
+        "overflows"}},
       {"inline: wrong layer count",
        Rpc::kCops,
        [](C& c, P&, S&) {
