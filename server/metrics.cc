@@ -34,17 +34,20 @@ double ResidentBytes() {
 // (a load test watches it for growth) without a sampling thread.
 class Metrics::ScrapeHook : public prometheus::Collectable {
  public:
-  ScrapeHook(std::shared_ptr<prometheus::Registry> registry,
-             prometheus::Gauge* resident)
-      : registry_(std::move(registry)), resident_(resident) {}
+  explicit ScrapeHook(Metrics* metrics) : metrics_(metrics) {}
   std::vector<prometheus::MetricFamily> Collect() const override {
-    resident_->Set(ResidentBytes());
-    return registry_->Collect();
+    metrics_->resident_memory_->Set(ResidentBytes());
+    {
+      std::lock_guard lock(metrics_->pool_mu_);
+      if (metrics_->pool_source_) {
+        metrics_->arena_pool_->Set(metrics_->pool_source_());
+      }
+    }
+    return metrics_->registry_->Collect();
   }
 
  private:
-  std::shared_ptr<prometheus::Registry> registry_;
-  prometheus::Gauge* resident_;
+  Metrics* const metrics_;  // owns the hook's exposer, so outlives it
 };
 
 Metrics::Metrics()
@@ -75,7 +78,18 @@ Metrics::Metrics()
                             .Help("Resident set size of the server process")
                             .Register(*registry_)
                             .Add({})),
-      hook_(std::make_shared<ScrapeHook>(registry_, resident_memory_)) {}
+      arena_pool_(&prometheus::BuildGauge()
+                       .Name("kplan_arena_pool_bytes")
+                       .Help("Freed search-tree chunks kept for the next "
+                             "searches (--arena_pool_bytes)")
+                       .Register(*registry_)
+                       .Add({})),
+      hook_(std::make_shared<ScrapeHook>(this)) {}
+
+void Metrics::SetArenaPoolSource(std::function<double()> retained_bytes) {
+  std::lock_guard lock(pool_mu_);
+  pool_source_ = std::move(retained_bytes);
+}
 
 absl::Status Metrics::Serve(const std::string& host, int port) {
   try {

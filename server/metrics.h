@@ -7,13 +7,17 @@
 //   kplan_cache_requests_total{cache,result} cache hits and misses
 //   kplan_active_searches                    Cops, Plan, Scap in flight
 //   kplan_process_resident_memory_bytes      the server's RSS, read on scrape
+//   kplan_arena_pool_bytes                   search chunks kept for reuse,
+//                                            read on scrape
 //
 // Thread-safe: every method may be called from any thread. A Metrics
 // without an exposer (port < 0) still counts, for tests and benchmarks.
 #ifndef KPLAN_SERVER_METRICS_H_
 #define KPLAN_SERVER_METRICS_H_
 
+#include <functional>
 #include <memory>
+#include <mutex>
 #include <string>
 
 #include "absl/status/statusor.h"
@@ -40,6 +44,8 @@ class Metrics {
   void AddNodes(const std::string& method, double nodes);
   void RecordCache(const std::string& cache, bool hit);
   prometheus::Gauge& active_searches() { return *active_searches_; }
+  // What kplan_arena_pool_bytes reports at each scrape (unset: 0).
+  void SetArenaPoolSource(std::function<double()> retained_bytes);
 
  private:
   // Refreshes the RSS gauge on every scrape, then collects the registry.
@@ -52,6 +58,9 @@ class Metrics {
   prometheus::Family<prometheus::Counter>& cache_;
   prometheus::Gauge* active_searches_;
   prometheus::Gauge* resident_memory_;
+  prometheus::Gauge* arena_pool_;
+  std::mutex pool_mu_;
+  std::function<double()> pool_source_;  // guarded by pool_mu_
   std::shared_ptr<ScrapeHook> hook_;
   std::unique_ptr<prometheus::Exposer> exposer_;
 };

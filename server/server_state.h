@@ -50,7 +50,11 @@ struct ServerState {
                     Hook(metrics, "completion_bounds")),
         slots(limits.max_concurrent_searches),
         chunk_pool(std::make_shared<ChunkPool>(caches.arena_pool_bytes)),
-        pool_releaser(chunk_pool, caches.arena_pool_release) {}
+        pool_releaser(chunk_pool, caches.arena_pool_release) {
+    metrics->SetArenaPoolSource([pool = chunk_pool] {
+      return static_cast<double>(pool->retained_bytes());
+    });
+  }
 
   const CtmTableSet* tables;
   const ServerLimits limits;

@@ -243,6 +243,13 @@ TEST(FaultTest, IdleSearchMemoryGoesBackToTheSystem) {
   EXPECT_EQ(reader->Finish().error_code(),
             grpc::StatusCode::RESOURCE_EXHAUSTED);
   ASSERT_GE(arena, 64 * kMiB);
+  // The gauge shows what the pool keeps (until the next release empties it).
+  const double kept = Metric(server, "kplan_arena_pool_bytes");
+  EXPECT_GE(kept, 0);
+  EXPECT_LE(kept, 256.0 * kMiB);
+  EXPECT_TRUE(
+      WaitFor([&] { return Metric(server, "kplan_arena_pool_bytes") == 0; },
+              absl::Seconds(20)));
   // Within a few release intervals the server is back near where it started
   // (the DP cache and allocator noise stay).
   int64_t rss = 0;
