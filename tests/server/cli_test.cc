@@ -14,6 +14,7 @@
 #include "core/complexity/bdm.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "support/sanitized.h"
 #include "test_server.h"
 
 namespace kplan {
@@ -172,8 +173,14 @@ TEST_F(CliTest, LoadtestReportsThroughputLatencyAndServerRss) {
   // One RSS sample a second from the server's gauge, then a verdict.
   EXPECT_THAT(r.out, HasSubstr("\"rss\":{\"source\":\"http://127.0.0.1:"));
   EXPECT_THAT(r.out, ::testing::ContainsRegex("\"bytes\":\\[[0-9]+,"));
-  EXPECT_THAT(r.out, HasSubstr("\"verdict\":\"flat\"")) << r.out;
-  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, ::testing::ContainsRegex("\"verdict\":\"[a-z]+\""));
+  // Under ASan or TSan, RSS also holds the allocator's quarantine, which
+  // fills up during a short run: the verdict (and with it the exit status)
+  // only means something in a plain build.
+  if (!testing::kSanitized) {
+    EXPECT_THAT(r.out, HasSubstr("\"verdict\":\"flat\"")) << r.out;
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+  }
   Result bad = RunCli(Server() + " loadtest --format xml");
   EXPECT_EQ(bad.exit_code, 2);
 }
