@@ -239,36 +239,35 @@ void Search(FuzzInput& in, const std::shared_ptr<const Automaton>& m,
   }
 }
 
-}  // namespace
-}  // namespace kplan::fuzz
-
-extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  using namespace kplan;
-  using namespace kplan::fuzz;
-  FuzzInput in(data, size);
+// One input: the entry point below runs it.
+void FuzzOne(FuzzInput& in) {
   absl::StatusOr<Automaton> created = Automaton::Create(ReadSpec(in));
   if (!created.ok()) {
     FUZZ_CHECK(created.status().code() == absl::StatusCode::kInvalidArgument);
-    return 0;
+    return;
   }
   // Valid but large automata (a horizon of millions, say) are skipped: they
   // only run the same loops longer.
   if (int64_t{created->num_states()} * created->num_actions() *
           created->steps() >
       kMaxSolvedSize) {
-    return 0;
+    return;
   }
   auto m = std::make_shared<const Automaton>(*std::move(created));
   const double tolerances[] = {1e-9, 0, 1e-3, 0.5, 1, -1};
   const double tolerance = tolerances[in.Byte() % 6];
   absl::StatusOr<DpSolution> dp = DpSolution::Solve(*m, {tolerance});
   FUZZ_CHECK(dp.ok() == (tolerance >= 0 && tolerance < 1));
-  if (!dp.ok()) return 0;
+  if (!dp.ok()) return;
   const bool numeric = ModestRewards(*m);
   if (numeric) {
     CheckDp(*m, *dp);
     FUZZ_CHECK(CountOptimalSequences(*m, *dp, m->start_state()) >= 1);
   }
   Search(in, m, *dp, tolerance, numeric);
-  return 0;
 }
+
+}  // namespace
+}  // namespace kplan::fuzz
+
+KPLAN_FUZZ_ENTRY_POINT(FuzzOne)

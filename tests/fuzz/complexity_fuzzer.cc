@@ -97,13 +97,8 @@ void CheckBdm(const std::shared_ptr<const CtmTable>& table,
   }
 }
 
-}  // namespace
-}  // namespace kplan::fuzz
-
-extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  using namespace kplan;
-  using namespace kplan::fuzz;
-  FuzzInput in(data, size);
+// One input: the entry point below runs it.
+void FuzzOne(FuzzInput& in) {
   const auto& tables = Tables();
   const std::shared_ptr<const CtmTable>& table =
       tables[in.Byte() % tables.size()];
@@ -115,9 +110,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   // Mostly valid values, one past each edge now and then.
   config.block = in.RangeOrAny(0, table->max_length() + 1);
   // (block may be any int here, INT_MAX included: no block + 1.)
-  config.min_length = in.RangeOrAny(
-      0, config.block < table->max_length() + 1 ? config.block + 1
-                                                : table->max_length() + 2);
+  config.min_length = in.RangeOrAny(0, config.block < table->max_length() + 1
+                                           ? config.block + 1
+                                           : table->max_length() + 2);
   config.shift = in.RangeOrAny(0, 20);
   // Symbol mode: in range of the table's alphabet, or any digit 0..9 (so
   // some are outside it), or raw bytes.
@@ -131,5 +126,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   CheckLz76(symbols, table->alphabet());
   CheckBdm(table, config, symbols);
-  return 0;
 }
+
+}  // namespace
+}  // namespace kplan::fuzz
+
+KPLAN_FUZZ_ENTRY_POINT(FuzzOne)

@@ -143,13 +143,8 @@ void CheckTable(const CtmTable& table) {
   CheckSame(table, *tsv);
 }
 
-}  // namespace
-}  // namespace kplan::fuzz
-
-extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  using namespace kplan;
-  using namespace kplan::fuzz;
-  FuzzInput in(data, size);
+// One input: the entry point below runs it.
+void FuzzOne(FuzzInput& in) {
   const uint8_t mode = in.Byte() % 4;
   // Names with and without an alphabet part ("-b<m>-").
   static const char* const kNames[] = {"t",  "ctm-b2-d10", "x_b4.y",
@@ -163,15 +158,19 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   const bool binary = mode >= 2 || (mode == 1 && contents.size() >= 8 &&
                                     contents.compare(0, 8, "KPLANCTM") == 0);
-  if (binary ? BinaryTooLarge(contents) : TsvTooLarge(contents)) return 0;
+  if (binary ? BinaryTooLarge(contents) : TsvTooLarge(contents)) return;
   absl::StatusOr<CtmTable> table =
       mode == 0   ? ParseCtmTsv(contents, name, alphabet)
       : mode == 1 ? ParseCtmTable(contents, name, alphabet)
                   : ParseCtmBinary(contents, name);
   if (!table.ok()) {
     FUZZ_CHECK(!table.status().message().empty());
-    return 0;
+    return;
   }
   CheckTable(*table);
-  return 0;
 }
+
+}  // namespace
+}  // namespace kplan::fuzz
+
+KPLAN_FUZZ_ENTRY_POINT(FuzzOne)

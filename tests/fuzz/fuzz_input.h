@@ -29,6 +29,16 @@
     }                                                                  \
   } while (false)
 
+// Defines libFuzzer's entry point (also called by replay_main.cc) to decode
+// the bytes as a FuzzInput and run `fn(FuzzInput&)`, a function of namespace
+// kplan::fuzz. Every input is kept for the corpus.
+#define KPLAN_FUZZ_ENTRY_POINT(fn)                                          \
+  extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) { \
+    ::kplan::fuzz::FuzzInput in(data, size);                                \
+    ::kplan::fuzz::fn(in);                                                  \
+    return 0;                                                               \
+  }
+
 // The same for an absl::Status or StatusOr, printing the status.
 #define FUZZ_CHECK_OK(expr)                                                   \
   do {                                                                        \

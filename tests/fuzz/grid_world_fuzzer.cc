@@ -82,13 +82,8 @@ void CheckWorld(const GridSpec& spec, const Automaton& m) {
   FUZZ_CHECK(v0 >= 0 && v0 <= m.steps());
 }
 
-}  // namespace
-}  // namespace kplan::fuzz
-
-extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  using namespace kplan;
-  using namespace kplan::fuzz;
-  FuzzInput in(data, size);
+// One input: the entry point below runs it.
+void FuzzOne(FuzzInput& in) {
   GridSpec spec;
   const uint8_t kind = in.Byte();
   const int action_code = in.Byte() % 5;  // 4: an unknown action set
@@ -123,14 +118,18 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const int64_t entries =
         cells * GridActionCount(spec.actions) * (int64_t{spec.horizon} + 1);
     if (entries > kMaxBuiltSize && entries <= Automaton::kMaxSize) {
-      return 0;  // valid but slow: skipped (see kMaxBuiltSize)
+      return;  // valid but slow: skipped (see kMaxBuiltSize)
     }
   }
   absl::StatusOr<Automaton> world = MakeGridWorld(spec);
   if (!world.ok()) {
     FUZZ_CHECK(world.status().code() == absl::StatusCode::kInvalidArgument);
-    return 0;
+    return;
   }
   CheckWorld(spec, *world);
-  return 0;
 }
+
+}  // namespace
+}  // namespace kplan::fuzz
+
+KPLAN_FUZZ_ENTRY_POINT(FuzzOne)
