@@ -42,10 +42,6 @@ grpc::Status StreamSearch(grpc::ServerContext* context, PlanSearch& search,
     nodes_counted = nodes;
   };
   while (true) {
-    if (const absl::Time now = absl::Now(); now >= next_cancel_poll) {
-      if (context->IsCancelled()) search.Cancel();
-      next_cancel_poll = now + kCancelPollInterval;
-    }
     const PlanSearch::StepStatus step = search.Step();
     if (step == PlanSearch::StepStatus::kStopped) break;
     if (step == PlanSearch::StepStatus::kSolution && !client_gone) {
@@ -57,7 +53,13 @@ grpc::Status StreamSearch(grpc::ServerContext* context, PlanSearch& search,
         search.Cancel();
       }
     }
+    // One clock read per step serves both the cancellation poll and the
+    // progress tick.
     const absl::Time now = absl::Now();
+    if (now >= next_cancel_poll) {
+      if (context->IsCancelled()) search.Cancel();
+      next_cancel_poll = now + kCancelPollInterval;
+    }
     if (now >= next_progress) {
       const SearchStats stats = search.stats();
       count_nodes(stats.nodes_expanded);

@@ -23,6 +23,8 @@ namespace {
 // while larger ones still must be refused without building anything.
 constexpr int64_t kMaxBuiltSize = int64_t{1} << 16;
 
+// The action order restated independently of core/automaton/grid_world.cc
+// on purpose: it is the oracle the built transitions are checked against.
 struct Delta {
   int dx, dy;
 };
