@@ -214,11 +214,21 @@ int RunSolve(const std::vector<std::string>& args) {
   v1::SolveOptimalResponse response;
   grpc::Status status = stub->SolveOptimal(&context, request, &response);
   if (!status.ok()) return ReportError(status);
+  const bool saturated = response.optimal_sequences() == UINT64_MAX;
   if (Jsonl()) {
     std::printf(
-        "{\"value\":%.17g,\"start_state\":%d,\"optimal_sequences\":%llu}\n",
+        "{\"value\":%.17g,\"start_state\":%d,\"optimal_sequences\":%llu,"
+        "\"optimal_sequences_log2\":%.17g}\n",
         response.value(), response.start_state(),
-        static_cast<unsigned long long>(response.optimal_sequences()));
+        static_cast<unsigned long long>(response.optimal_sequences()),
+        response.optimal_sequences_log2());
+  } else if (saturated) {
+    // Past 2^64 the exact count is gone; the log still says how many.
+    const double log10 = response.optimal_sequences_log2() * std::log10(2.0);
+    const double exponent = std::floor(log10);
+    std::printf("V_0(%d) = %g, about %.2fe%.0f optimal action sequences\n",
+                response.start_state(), response.value(),
+                std::pow(10.0, log10 - exponent), exponent);
   } else {
     std::printf("V_0(%d) = %g, %llu optimal action sequences\n",
                 response.start_state(), response.value(),

@@ -176,7 +176,9 @@ grpc::Status HandleSolveOptimal(ServerState& state,
   const StateId s0 = static_cast<StateId>(*start);
   response->set_value((*dp)->Value(0, s0));
   response->set_start_state(static_cast<int32_t>(s0));
-  response->set_optimal_sequences(CountOptimalSequences(m, **dp, s0));
+  const OptimalSequenceCount paths = CountOptimalSequences(m, **dp, s0);
+  response->set_optimal_sequences(paths.count);
+  response->set_optimal_sequences_log2(paths.log2);
   response->set_tolerance((*dp)->tolerance());
   if (request.include_values()) {
     for (int s = 0; s < m.num_states(); ++s) {

@@ -218,6 +218,18 @@ absl::StatusOr<CtmTable> ParseCtmTsv(absl::string_view contents,
     return absl::InvalidArgumentError(
         absl::StrCat(name, ": ", created.status().message()));
   }
+  // FromValues needs every length; checking it here, before the dense
+  // arrays exist, keeps a few bytes of input (one long row) from costing
+  // millions of doubles before being refused.
+  std::vector<bool> has_length(max_length + 1, false);
+  for (const Row& row : rows) has_length[row.string.size()] = true;
+  for (int n = 1; n <= max_length; ++n) {
+    if (!has_length[n]) {
+      return absl::InvalidArgumentError(absl::StrFormat(
+          "table %s: no string of length %d; every length 1..%d needs values",
+          name, n, max_length));
+    }
+  }
   auto index = std::make_shared<const NormalizedIndex>(*std::move(created));
   std::vector<std::vector<double>> values(max_length);
   for (int n = 1; n <= max_length; ++n) {

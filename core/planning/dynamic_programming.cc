@@ -51,25 +51,60 @@ absl::StatusOr<DpSolution> DpSolution::Solve(const Automaton& automaton,
   return dp;
 }
 
-uint64_t CountOptimalSequences(const Automaton& automaton, const DpSolution& dp,
-                               StateId start) {
+OptimalSequenceCount CountOptimalSequences(const Automaton& automaton,
+                                           const DpSolution& dp,
+                                           StateId start) {
   const size_t n = static_cast<size_t>(automaton.num_states());
   const int m = automaton.num_actions();
+  // Exact counts saturate. Next to them each state's count is kept as
+  // mantissa * 2^exponent with a 64-bit exponent of its own: counts of
+  // different states can differ by more than a double's range (a state that
+  // cannot reach the goal lets every action tie), so one shared scale would
+  // underflow the small ones.
+  struct Scaled {
+    double mantissa;  // in [0.5, 1)
+    int64_t exponent;
+  };
+  // Exponent of a zero count: far below any real one, far from overflow.
+  constexpr int64_t kZeroExponent = -(int64_t{1} << 40);
   std::vector<uint64_t> count(n, 1), next_count(n);
+  std::vector<Scaled> approx(n, Scaled{0.5, 1}), next_approx(n);
   for (int t = automaton.horizon(); t >= 0; --t) {
     for (size_t s = 0; s < n; ++s) {
       uint64_t total = 0;
+      int64_t top = std::numeric_limits<int64_t>::min();
       const uint64_t mask = dp.OptimalMask(t, static_cast<StateId>(s));
       for (int a = 0; a < m; ++a) {
         if (!((mask >> a) & 1)) continue;
-        const uint64_t c = count[automaton.Next(t, s, a)];
+        const StateId next = automaton.Next(t, s, a);
+        const uint64_t c = count[next];
         total = (total > UINT64_MAX - c) ? UINT64_MAX : total + c;
+        top = std::max(top, approx[next].exponent);
+      }
+      double sum = 0;  // in units of 2^top; at most m <= 64 terms below 1
+      for (int a = 0; a < m; ++a) {
+        if (!((mask >> a) & 1)) continue;
+        const Scaled& c = approx[automaton.Next(t, s, a)];
+        const int64_t shift = c.exponent - top;  // <= 0
+        if (shift > -1100) {
+          sum += std::ldexp(c.mantissa, static_cast<int>(shift));
+        }
       }
       next_count[s] = total;
+      if (sum == 0) {  // no optimal action (not produced by Solve)
+        next_approx[s] = Scaled{0, kZeroExponent};
+        continue;
+      }
+      int e = 0;
+      const double mantissa = std::frexp(sum, &e);
+      next_approx[s] = Scaled{mantissa, top + e};
     }
     count.swap(next_count);
+    approx.swap(next_approx);
   }
-  return count[start];
+  const Scaled& c = approx[start];
+  return {count[start],
+          std::log2(c.mantissa) + static_cast<double>(c.exponent)};
 }
 
 }  // namespace kplan

@@ -70,10 +70,16 @@ class DpSolution {
   std::vector<uint64_t> masks_;  // [t][s], t = 0..T
 };
 
-// Number of optimal action sequences (a_0..a_T, all in Pi) from `start`,
-// saturating at UINT64_MAX. REQUIRES: dp was solved for automaton.
-uint64_t CountOptimalSequences(const Automaton& automaton, const DpSolution& dp,
-                               StateId start);
+// Number of optimal action sequences (a_0..a_T, all in Pi) from a state.
+struct OptimalSequenceCount {
+  // Exact, saturating at UINT64_MAX (a 60-step room already has ~10^34).
+  uint64_t count = 0;
+  // log2 of the count to double precision, at any size.
+  double log2 = 0;
+};
+// REQUIRES: dp was solved for automaton.
+OptimalSequenceCount CountOptimalSequences(const Automaton& automaton,
+                                           const DpSolution& dp, StateId start);
 
 }  // namespace kplan
 

@@ -64,6 +64,8 @@ TEST(CtmTableTest, RejectsMalformedTsv) {
       {"0\t1\n002\t1\n", "outside the alphabet"},
       {"# only comments\n", "no table rows"},
       {"0\t1\n000\t2\n", "no string of length 2"},
+      // One long row: refused before the dense arrays are allocated.
+      {"0101010101010101\t1\n", "no string of length 1"},
       {"0\t-1\n", ">= 0"},
   };
   for (const Case& c : cases) {

@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "absl/strings/str_cat.h"
 #include "core/automaton/automaton.h"
 #include "core/complexity/bdm.h"
 #include "core/planning/brute_force.h"
@@ -56,7 +57,9 @@ AutomatonSpec ReadSpec(FuzzInput& in) {
   for (int a = 0; a < num_actions; ++a) {
     // Mostly distinct names; some empty or repeated.
     const uint8_t b = in.Byte();
-    spec.action_names.push_back(b < 224   ? "a" + std::to_string(a)
+    // (StrCat, not "a" + to_string: GCC 12 -O3 warns falsely on the latter,
+    // -Wrestrict.)
+    spec.action_names.push_back(b < 224   ? absl::StrCat("a", a)
                                 : b < 240 ? std::string(1, 'x' + b % 3)
                                           : "");
   }
@@ -262,7 +265,15 @@ void FuzzOne(FuzzInput& in) {
   const bool numeric = ModestRewards(*m);
   if (numeric) {
     CheckDp(*m, *dp);
-    FUZZ_CHECK(CountOptimalSequences(*m, *dp, m->start_state()) >= 1);
+    const OptimalSequenceCount paths =
+        CountOptimalSequences(*m, *dp, m->start_state());
+    FUZZ_CHECK(paths.count >= 1);
+    // log2 agrees with the exact count while it does not saturate.
+    FUZZ_CHECK(paths.log2 >= 0);
+    FUZZ_CHECK(
+        paths.count == UINT64_MAX ||
+        std::abs(paths.log2 - std::log2(static_cast<double>(paths.count))) <
+            1e-9 * std::max(1.0, paths.log2));
   }
   Search(in, m, *dp, tolerance, numeric);
 }

@@ -1,5 +1,8 @@
 #include "core/planning/dynamic_programming.h"
 
+#include <cmath>
+#include <cstdint>
+
 #include "core/automaton/grid_world.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -26,11 +29,36 @@ TEST(DynamicProgrammingTest, Eval1ValuesAndOptimalSets) {
   const StateId above = GridState(spec, {4, 3});
   EXPECT_EQ(dp->OptimalMask(spec.horizon, above), 0b10u);
   // C(6, 3) monotone paths.
-  EXPECT_EQ(CountOptimalSequences(*m, *dp, start), 20u);
+  const OptimalSequenceCount paths = CountOptimalSequences(*m, *dp, start);
+  EXPECT_EQ(paths.count, 20u);
+  EXPECT_DOUBLE_EQ(paths.log2, std::log2(20.0));
   // Far away with no time left: nothing is reachable, every action ties.
   const StateId far = GridState(spec, {1, 1});
   EXPECT_EQ(dp->OptimalMask(spec.horizon, far), 0b11111u);
   EXPECT_GT(dp->bytes(), 0u);
+}
+
+// State 0 earns 1 a step by staying (action 0); actions 1..3 drop into
+// state 1, where nothing is earned and all four actions tie. Over 2001 steps
+// state 1 has 4^2001 = 2^4002 optimal sequences, beyond a double's range and
+// beyond it again relative to state 0's single one.
+TEST(DynamicProgrammingTest, CountsBeyondDoubleRangeKeepTheirLog) {
+  AutomatonSpec spec;
+  spec.num_states = 2;
+  spec.action_names = {"stay", "a", "b", "c"};
+  spec.horizon = 2000;
+  spec.next = {{0, 1, 1, 1, 1, 1, 1, 1}};
+  spec.reward = {{1, 0, 0, 0, 0, 0, 0, 0}};
+  absl::StatusOr<Automaton> m = Automaton::Create(spec);
+  ASSERT_TRUE(m.ok()) << m.status();
+  absl::StatusOr<DpSolution> dp = DpSolution::Solve(*m);
+  ASSERT_TRUE(dp.ok()) << dp.status();
+  const OptimalSequenceCount from_start = CountOptimalSequences(*m, *dp, 0);
+  EXPECT_EQ(from_start.count, 1u);
+  EXPECT_EQ(from_start.log2, 0.0);
+  const OptimalSequenceCount from_trap = CountOptimalSequences(*m, *dp, 1);
+  EXPECT_EQ(from_trap.count, UINT64_MAX);
+  EXPECT_DOUBLE_EQ(from_trap.log2, 4002.0);
 }
 
 TEST(DynamicProgrammingTest, StayingOnTheGoalEarnsEveryStep) {

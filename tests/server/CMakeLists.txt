@@ -8,7 +8,7 @@ kplan_add_test(server_test SOURCES
   planning_rpc_test.cc
   scale_out_test.cc
   server_lifecycle_test.cc
-  LIBS kplan_server_test_support kplan_proto)
+  LIBS kplan_server_test_support kplan_server_scrape kplan_proto)
 target_compile_definitions(server_test PRIVATE
   KPLAN_SERVER_BINARY="$<TARGET_FILE:kplan-server>")
 add_dependencies(server_test kplan-server)
@@ -24,8 +24,7 @@ target_compile_definitions(cli_test PRIVATE
 add_dependencies(cli_test kplan-server kplan)
 
 kplan_add_test(fault_test SOURCES fault_test.cc
-  ${PROJECT_SOURCE_DIR}/client/rss_probe.cc
-  LIBS kplan_server_test_support kplan_proto)
+  LIBS kplan_server_test_support kplan_server_scrape kplan_proto)
 target_compile_definitions(fault_test PRIVATE
   KPLAN_SERVER_BINARY="$<TARGET_FILE:kplan-server>")
 add_dependencies(fault_test kplan-server)

@@ -18,10 +18,10 @@
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
+#include "client/metrics_scrape.h"
 #include "client/rss_probe.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "support/http_get.h"
 #include "support/sanitized.h"
 #include "test_server.h"
 
@@ -73,9 +73,12 @@ int64_t RssBytes(pid_t pid) {
   return rss.ok() ? static_cast<int64_t>(*rss) : -1;
 }
 
+// The value of `series` on the server's metrics endpoint, -1 if unreadable.
 double Metric(testing::TestServer& server, const std::string& series) {
-  return testing::MetricValue(
-      testing::HttpGet(server.process().metrics_port(), "/metrics"), series);
+  absl::StatusOr<std::string> body =
+      client::HttpGet("127.0.0.1", server.process().metrics_port(), "/metrics");
+  if (!body.ok()) return -1;
+  return client::FindSample(*body, series).value_or(-1);
 }
 
 double ActiveSearches(testing::TestServer& server) {

@@ -5,9 +5,9 @@
 #include <thread>
 
 #include "absl/strings/str_cat.h"
+#include "client/metrics_scrape.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "support/http_get.h"
 #include "test_server.h"
 
 namespace kplan {
@@ -82,13 +82,29 @@ class PlanningRpcTest : public ::testing::Test {
   }
 
   std::string Metrics() {
-    return testing::HttpGet(server_->process().metrics_port(), "/metrics");
+    return client::HttpGet("127.0.0.1", server_->process().metrics_port(),
+                           "/metrics")
+        .value_or("");
   }
 
   static testing::TestServer* server_;
 };
 
 testing::TestServer* PlanningRpcTest::server_ = nullptr;
+
+// The paper's large room: C(118, 59) ~ 2.4e34 monotone paths, past what
+// the exact count can hold; the log2 still gives it.
+TEST_F(PlanningRpcTest, SolveOptimalCountsPastTwoToThe64) {
+  v1::SolveOptimalRequest request;
+  *request.mutable_automaton() = Room(60);
+  v1::SolveOptimalResponse response;
+  grpc::ClientContext context;
+  ASSERT_TRUE(server_->stub().SolveOptimal(&context, request, &response).ok());
+  EXPECT_EQ(response.optimal_sequences(), UINT64_MAX);
+  const double log2_binomial =
+      (std::lgamma(119.0) - 2 * std::lgamma(60.0)) / std::log(2.0);
+  EXPECT_NEAR(response.optimal_sequences_log2(), log2_binomial, 1e-9);
+}
 
 TEST_F(PlanningRpcTest, SolveOptimalValuesAndCounts) {
   v1::SolveOptimalRequest request;
@@ -101,6 +117,7 @@ TEST_F(PlanningRpcTest, SolveOptimalValuesAndCounts) {
   EXPECT_EQ(response.value(), 1);
   EXPECT_EQ(response.start_state(), 0);
   EXPECT_EQ(response.optimal_sequences(), 70u);  // C(8, 4) monotone paths
+  EXPECT_DOUBLE_EQ(response.optimal_sequences_log2(), std::log2(70.0));
   EXPECT_EQ(response.values_size(), 25);
   EXPECT_EQ(response.optimal_actions_size(), 8 * 25);
   // From (1,1) at t = 0 only right (0) and down (1) are optimal.
@@ -331,10 +348,11 @@ TEST_F(PlanningRpcTest, ConcurrentIdenticalScapComputeTheSetsOnce) {
   const std::string before = Metrics();
   ASSERT_FALSE(before.empty()) << "no metrics endpoint";
   auto count = [](const std::string& m, const char* cache, const char* r) {
-    const double v = testing::MetricValue(
-        m, absl::StrCat("kplan_cache_requests_total{cache=\"", cache,
-                        "\",result=\"", r, "\"}"));
-    return v < 0 ? 0 : v;
+    // A series not yet incremented is not exported: it counts as 0.
+    return client::FindSample(
+               m, absl::StrCat("kplan_cache_requests_total{cache=\"", cache,
+                               "\",result=\"", r, "\"}"))
+        .value_or(0);
   };
   std::vector<std::thread> threads;
   std::atomic<int> ok{0};
@@ -371,8 +389,9 @@ TEST_F(PlanningRpcTest, MetricsCountRequestsByMethodAndCode) {
   grpc::ClientContext context;
   ASSERT_TRUE(server_->stub().SolveOptimal(&context, request, &response).ok());
   const std::string m = Metrics();
-  EXPECT_GE(testing::MetricValue(
-                m, "kplan_requests_total{code=\"OK\",method=\"SolveOptimal\"}"),
+  EXPECT_GE(client::FindSample(
+                m, "kplan_requests_total{code=\"OK\",method=\"SolveOptimal\"}")
+                .value_or(-1),
             1);
   EXPECT_THAT(m, HasSubstr("kplan_request_duration_seconds_bucket"));
   EXPECT_THAT(m, HasSubstr("kplan_active_searches"));

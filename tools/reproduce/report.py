@@ -551,22 +551,21 @@ class Report:
                "(admissible completion bound: certified non-decreasing "
                "complexity). Budget: %s node expansions per search." % (
                    K_SEQUENCES, fmt_int(COPS_MAX_NODES)), "")
-        # optimal sequence counts
+        # optimal sequence counts (exact below 2^64, else from the log)
         counts = {}
         for n in ROOMS:
             args = ["solve", "--preset", "eval1", "--grid", str(n),
                     "--actions", "4", "--format", "jsonl"]
             _, out, _ = r.run(args)
-            counts[n] = json.loads(out.splitlines()[0])["optimal_sequences"]
+            solved = json.loads(out.splitlines()[0])
+            counts[n] = (solved["optimal_sequences"]
+                         if solved["optimal_sequences"] < 2 ** 64 - 1
+                         else 2.0 ** solved["optimal_sequences_log2"])
         self.w("Optimal action sequences after DP (`kplan solve`): " + "; ".join(
-            "n = %d: %s" % (n, (fmt_sci(counts[n]) if counts[n] < 2 ** 64 - 1
-                                 else "≥ 1.8·10^19 (the count saturates at "
-                                      "2^64 − 1; C(118, 59) = %s)" %
-                                      fmt_sci(math.comb(118, 59))))
-            for n in ROOMS) + " (the paper: ≈ 2^(T+1) ≈ 10^36 at n = 60).", "")
-        if counts[60] >= 2 ** 64 - 1:
-            self.notes.append("`SolveOptimal.optimal_sequences` saturates at "
-                              "2^64 − 1 for n = 60.")
+            "n = %d: %s" % (n, fmt_sci(counts[n])) for n in ROOMS) +
+            " (the paper: ≈ 2^(T+1) ≈ 10^36 at n = 60; the monotone paths "
+            "are C(2(n − 1), n − 1), C(118, 59) = %s at n = 60)." %
+            fmt_sci(math.comb(118, 59)), "")
         self.cops = {}
         for st in self.settings:
             for mode in ("paper", "exact"):
