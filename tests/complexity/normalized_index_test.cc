@@ -38,12 +38,19 @@ TEST(NormalizedIndexTest, DenseLexicographicNumberingOfNormalizedStrings) {
     auto index = NormalizedIndex::Create(m, 7);
     ASSERT_TRUE(index.ok()) << index.status();
     for (int n = 1; n <= 7; ++n) {
-      // Normalized strings in lexicographic order, deduplicated.
-      std::map<std::vector<Symbol>, int> classes;
-      for (const auto& s : AllStrings(m, n)) classes[Normalize(s)] = 0;
+      // Normalized strings in lexicographic order, deduplicated: keyed by
+      // their value as base-m numbers, which orders strings of one length
+      // lexicographically.
+      std::map<uint64_t, std::vector<Symbol>> classes;
+      for (const auto& s : AllStrings(m, n)) {
+        std::vector<Symbol> normalized = Normalize(s);
+        uint64_t key = 0;
+        for (Symbol c : normalized) key = key * m + c;
+        classes[key] = std::move(normalized);
+      }
       ASSERT_EQ(index->Size(n), classes.size()) << "m=" << m << " n=" << n;
       uint32_t expected = 0;
-      for (auto& [normalized, unused] : classes) {
+      for (auto& [unused, normalized] : classes) {
         EXPECT_EQ(index->IndexOf(normalized), expected);
         std::vector<Symbol> back(n);
         index->StringAt(n, expected, back.data());
