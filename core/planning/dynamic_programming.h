@@ -72,7 +72,7 @@ class DpSolution {
 
 // Number of optimal action sequences (a_0..a_T, all in Pi) from a state.
 struct OptimalSequenceCount {
-  // Exact, saturating at UINT64_MAX (a 60-step room already has ~10^34).
+  // Exact, saturating at UINT64_MAX (the paper's 60 x 60 room has ~10^34).
   uint64_t count = 0;
   // log2 of the count to double precision, at any size.
   double log2 = 0;
