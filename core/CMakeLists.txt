@@ -8,6 +8,8 @@ target_link_libraries(kplan_core PUBLIC
   absl::random_random)
 
 # One folder per concept; each adds its sources with target_sources().
+# memory/ (chunked storage shared by complexity and planning) is always built.
+add_subdirectory(memory)
 foreach(module ${KPLAN_MODULES})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})

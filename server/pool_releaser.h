@@ -11,7 +11,7 @@
 #include <mutex>
 #include <thread>
 
-#include "core/planning/chunk_pool.h"
+#include "core/memory/chunk_pool.h"
 
 namespace kplan::server {
 

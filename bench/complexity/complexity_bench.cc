@@ -55,7 +55,7 @@ void BM_IncrementalExtendAndCost(benchmark::State& state) {
   auto inc = IncrementalBdm::Create(FiveSymbolTable(),
                                     {Partition::kRecursive, 12, 2, 1});
   const auto seq = RandomSymbols(5, 120, 2);
-  inc->Reserve(64);
+  inc->ReserveBlocks(64);
   BdmPrefix p = inc->Empty();
   size_t i = 0;
   for (auto _ : state) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <new>
 
 #include "absl/status/status.h"
 
@@ -14,15 +15,18 @@ constexpr size_t kLog2Steps = 4096;
 }  // namespace
 
 absl::StatusOr<IncrementalBdm> IncrementalBdm::Create(
-    std::shared_ptr<const CtmTable> table, BdmConfig config) {
+    std::shared_ptr<const CtmTable> table, BdmConfig config, ChunkPool* pool) {
   if (table == nullptr) return absl::InvalidArgumentError("table is missing");
   if (absl::Status s = ValidateBdmConfig(config, *table); !s.ok()) return s;
-  return IncrementalBdm(std::move(table), config);
+  return IncrementalBdm(std::move(table), config, pool);
 }
 
 IncrementalBdm::IncrementalBdm(std::shared_ptr<const CtmTable> table,
-                               BdmConfig config)
-    : table_(std::move(table)), config_(config), log2_step_(kLog2Steps) {
+                               BdmConfig config, ChunkPool* pool)
+    : table_(std::move(table)),
+      config_(config),
+      chain_(pool),
+      log2_step_(kLog2Steps) {
   for (size_t c = 1; c < kLog2Steps; ++c) {
     log2_step_[c] = std::log2(static_cast<double>(c + 1)) -
                     std::log2(static_cast<double>(c));
@@ -56,7 +60,9 @@ void IncrementalBdm::CompleteBlock(BdmPrefix& p, uint64_t code,
                        : std::log2(earlier + 1.0) - std::log2(earlier);
   }
   const uint32_t count = earlier + 1;
-  chain_.push_back(
+  // Searches reserve ahead; other callers grow here, as a vector would.
+  if (!chain_.HasRoom(1) && !chain_.Grow()) throw std::bad_alloc();
+  chain_.Append(
       ChainEntry{code, index, p.chain, std::max(max_count, count), count});
   p.chain = static_cast<uint32_t>(chain_.size());
 }

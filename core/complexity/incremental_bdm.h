@@ -4,9 +4,9 @@
 // search keeps one per node. IncrementalBdm (one per search) turns a prefix
 // and a symbol into the child prefix in O(1) amortized time without
 // allocating: completed blocks are kept in a shared append-only chain
-// (24 bytes per completed block, shared by all prefixes that extend it), and
-// counting a block's earlier copies walks that chain (at most
-// length / block entries).
+// (24 bytes per completed block, shared by all prefixes that extend it, in
+// ChunkPool blocks: growing never copies), and counting a block's earlier
+// copies walks that chain (at most length / block entries).
 //
 // For every prefix it reports
 //  * Cost(): the BDM of the prefix itself (the paper's COPS node cost), and
@@ -15,6 +15,11 @@
 //    by the final length the extension will have.
 // Cost() equals BdmEstimator::EstimateUnchecked on the same symbols up to
 // floating-point rounding (< 1e-9).
+//
+// Extend() completes at most one block; a search that must not allocate on
+// its hot path calls ReserveBlocks() first. Without room Extend() grows the
+// chain itself and, like a std::vector, throws std::bad_alloc when out of
+// memory.
 //
 // Not thread-safe: Extend() appends to the chain. Use one per search thread.
 #ifndef KPLAN_CORE_COMPLEXITY_INCREMENTAL_BDM_H_
@@ -28,6 +33,8 @@
 #include "core/complexity/bdm.h"
 #include "core/complexity/ctm_table.h"
 #include "core/complexity/symbols.h"
+#include "core/memory/chunk_pool.h"
+#include "core/memory/chunked_array.h"
 
 namespace kplan {
 
@@ -46,8 +53,11 @@ static_assert(sizeof(BdmPrefix) == 32);
 
 class IncrementalBdm {
  public:
+  // pool: where the chain's blocks come from (nullptr: own mappings); must
+  // outlive the IncrementalBdm.
   static absl::StatusOr<IncrementalBdm> Create(
-      std::shared_ptr<const CtmTable> table, BdmConfig config);
+      std::shared_ptr<const CtmTable> table, BdmConfig config,
+      ChunkPool* pool = nullptr);
 
   const BdmConfig& config() const { return config_; }
   const CtmTable& table() const { return *table_; }
@@ -65,12 +75,17 @@ class IncrementalBdm {
   // REQUIRES: final_length >= prefix.length.
   double LowerBound(const BdmPrefix& prefix, uint32_t final_length) const;
 
-  // Pre-allocates room for `blocks` completed blocks.
-  void Reserve(size_t blocks) { chain_.reserve(blocks); }
+  // Whether `blocks` more completed blocks fit without growing the chain.
+  bool HasRoom(size_t blocks) const { return chain_.HasRoom(blocks); }
+  // Grows the chain until `blocks` more fit; false when out of memory.
+  bool ReserveBlocks(size_t blocks) { return chain_.Reserve(blocks); }
   size_t chain_size() const { return chain_.size(); }
-  size_t chain_bytes() const { return chain_.capacity() * sizeof(ChainEntry); }
-  // Forgets all completed blocks; every BdmPrefix made so far is invalid.
-  void Clear() { chain_.clear(); }
+  size_t chain_bytes() const { return chain_.bytes(); }
+  // Bytes one more ReserveBlocks() of a few blocks costs at most.
+  static constexpr size_t kChainGrowthBytes = ChunkPool::kChunkBytes;
+  // Forgets all completed blocks (keeping the chain's memory); every
+  // BdmPrefix made so far is invalid.
+  void Clear() { chain_.Clear(); }
 
  private:
   struct ChainEntry {
@@ -82,13 +97,14 @@ class IncrementalBdm {
   };
   static_assert(sizeof(ChainEntry) == 24);
 
-  IncrementalBdm(std::shared_ptr<const CtmTable> table, BdmConfig config);
+  IncrementalBdm(std::shared_ptr<const CtmTable> table, BdmConfig config,
+                 ChunkPool* pool);
   // Adds the completed block (code, index) to the chain of `prefix`.
   void CompleteBlock(BdmPrefix& prefix, uint64_t code, uint32_t index);
 
   std::shared_ptr<const CtmTable> table_;
   BdmConfig config_;
-  std::vector<ChainEntry> chain_;
+  ChunkedArray<ChainEntry> chain_;
   std::vector<double> log2_step_;  // log2(c + 1) - log2(c), c >= 1
 };
 

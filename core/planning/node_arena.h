@@ -3,11 +3,11 @@
 // A node is 40 bytes (the incremental BDM state, the parent's index, and the
 // state and action packed in 32 bits); the tree is kept through parent
 // indices, never through copied sequences. Optionally one double per node
-// rides along (the Psi solver's reward lost so far). Storage is a list of
-// 2 MiB chunks (52,428 nodes each; on Linux advised as transparent huge
-// pages, which cuts page faults), so growing never moves or copies nodes and
-// the bytes reserved exceed the bytes used by less than one chunk. Chunks
-// come from, and return to, an optional ChunkPool shared across searches.
+// rides along (the Psi solver's reward lost so far). Storage is a
+// ChunkedArray of 2 MiB chunks (52,428 nodes each; on Linux advised as
+// transparent huge pages, which cuts page faults), so growing never moves or
+// copies nodes. Chunks come from, and return to, an optional ChunkPool
+// shared across searches.
 //
 // Not thread-safe.
 #ifndef KPLAN_CORE_PLANNING_NODE_ARENA_H_
@@ -15,13 +15,11 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <cstdlib>
-#include <cstring>
-#include <memory>
-#include <vector>
+#include <type_traits>
 
 #include "core/complexity/incremental_bdm.h"
-#include "core/planning/chunk_pool.h"
+#include "core/memory/chunk_pool.h"
+#include "core/memory/chunked_array.h"
 
 namespace kplan {
 
@@ -40,63 +38,46 @@ static_assert(std::is_trivially_copyable_v<SearchNode>);
 class NodeArena {
  public:
   static constexpr size_t kChunkBytes = ChunkPool::kChunkBytes;
-  static constexpr uint32_t kNodesPerChunk = kChunkBytes / sizeof(SearchNode);
-  static constexpr uint32_t kPayloadPerChunk = kChunkBytes / sizeof(double);
+  static constexpr uint32_t kNodesPerChunk =
+      ChunkedArray<SearchNode>::kPerChunk;
   // Largest number of nodes (indices stay below SearchNode::kNoParent).
   static constexpr uint64_t kMaxNodes = uint64_t{0xFFFFFFFFu} - kNodesPerChunk;
 
-  // pool: where chunks come from and go back to (nullptr: the heap); must
-  // outlive the arena.
+  // pool: where chunks come from and go back to (nullptr: own mappings);
+  // must outlive the arena.
   NodeArena(bool with_payload, ChunkPool* pool)
-      : with_payload_(with_payload), pool_(pool) {}
-  ~NodeArena();
-  NodeArena(const NodeArena&) = delete;
-  NodeArena& operator=(const NodeArena&) = delete;
+      : with_payload_(with_payload), nodes_(pool), payload_(pool) {}
 
-  size_t size() const { return size_; }
-  size_t capacity() const { return nodes_.size() * size_t{kNodesPerChunk}; }
+  size_t size() const { return nodes_.size(); }
+  size_t capacity() const { return nodes_.capacity(); }
   // Bytes the next Grow() costs at most.
   size_t chunk_bytes() const {
     return with_payload_ ? 2 * kChunkBytes : kChunkBytes;
   }
-  size_t bytes() const {
-    return (nodes_.size() + payload_.size()) * kChunkBytes;
-  }
+  size_t bytes() const { return nodes_.bytes() + payload_.bytes(); }
   // Whether `extra` more nodes fit without growing.
-  bool HasRoom(size_t extra) const { return size_ + extra <= capacity(); }
+  bool HasRoom(size_t extra) const { return nodes_.HasRoom(extra); }
   // Adds a chunk. False if the arena is at kMaxNodes or out of memory.
-  bool Grow();
+  bool Grow() {
+    if (capacity() + kNodesPerChunk > kMaxNodes || !nodes_.Grow()) {
+      return false;
+    }
+    return !with_payload_ || payload_.Reserve(capacity());
+  }
 
   // REQUIRES: HasRoom(1).
   uint32_t Add(const SearchNode& node) {
-    const uint32_t id = static_cast<uint32_t>(size_++);
-    std::memcpy(&(*this)[id], &node, sizeof(SearchNode));
-    return id;
+    return static_cast<uint32_t>(nodes_.Append(node));
   }
-  SearchNode& operator[](uint32_t id) {
-    return static_cast<SearchNode*>(
-        nodes_[id / kNodesPerChunk])[id % kNodesPerChunk];
-  }
-  const SearchNode& operator[](uint32_t id) const {
-    return static_cast<const SearchNode*>(
-        nodes_[id / kNodesPerChunk])[id % kNodesPerChunk];
-  }
+  SearchNode& operator[](uint32_t id) { return nodes_[id]; }
+  const SearchNode& operator[](uint32_t id) const { return nodes_[id]; }
   // REQUIRES: constructed with_payload, id < capacity().
-  double& payload(uint32_t id) {
-    return static_cast<double*>(
-        payload_[id / kPayloadPerChunk])[id % kPayloadPerChunk];
-  }
+  double& payload(uint32_t id) { return payload_[id]; }
 
  private:
-  void* NewChunk();
-  // Returns a chunk to the pool or the heap.
-  void Release(void* chunk);
-
   const bool with_payload_;
-  ChunkPool* const pool_;
-  size_t size_ = 0;
-  std::vector<void*> nodes_;  // owned chunks
-  std::vector<void*> payload_;
+  ChunkedArray<SearchNode> nodes_;
+  ChunkedArray<double> payload_;  // indexed like nodes_, size() stays 0
 };
 
 }  // namespace kplan

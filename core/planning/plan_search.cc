@@ -99,8 +99,8 @@ absl::StatusOr<std::unique_ptr<PlanSearch>> PlanSearch::Create(
           steps, caches.bound->final_length()));
     }
   }
-  absl::StatusOr<IncrementalBdm> bdm =
-      IncrementalBdm::Create(std::move(table), options.bdm);
+  absl::StatusOr<IncrementalBdm> bdm = IncrementalBdm::Create(
+      std::move(table), options.bdm, caches.chunk_pool.get());
   if (!bdm.ok()) return bdm.status();
   return std::unique_ptr<PlanSearch>(
       new PlanSearch(std::move(automaton), std::move(caches), *std::move(bdm),
@@ -110,7 +110,8 @@ absl::StatusOr<std::unique_ptr<PlanSearch>> PlanSearch::Create(
 PlanSearch::PlanSearch(std::shared_ptr<const Automaton> automaton,
                        SearchCaches caches, IncrementalBdm bdm,
                        SearchOptions options, StateId start)
-    : automaton_(std::move(automaton)),
+    : chunk_pool_(std::move(caches.chunk_pool)),
+      automaton_(std::move(automaton)),
       dp_(std::move(caches.dp)),
       bound_(std::move(caches.bound)),
       bdm_(std::move(bdm)),
@@ -121,8 +122,8 @@ PlanSearch::PlanSearch(std::shared_ptr<const Automaton> automaton,
                        ? ~uint64_t{0}
                        : (uint64_t{1} << automaton_->num_actions()) - 1),
       beta_(options_.mode == SearchMode::kPsi ? options_.beta : 0.0),
-      chunk_pool_(std::move(caches.chunk_pool)),
       nodes_(options_.mode == SearchMode::kPsi, chunk_pool_.get()),
+      open_(chunk_pool_.get()),
       start_time_(absl::Now()) {
   nodes_.Grow();
   const uint32_t root =
@@ -168,16 +169,19 @@ bool PlanSearch::CheckLimits() {
 
 bool PlanSearch::Reserve(size_t extra) {
   const int64_t budget = options_.budget.max_memory_bytes;
-  const bool grow = !nodes_.HasRoom(extra);
+  // Each child adds one node and completes at most one block.
+  const bool grow_nodes = !nodes_.HasRoom(extra);
+  const bool grow_chain = !bdm_.HasRoom(extra);
   if (budget > 0) {
-    // The open list and the BDM chain grow by at most doubling during one
-    // expansion; charge that growth in advance so the budget holds.
-    const size_t projected = nodes_.bytes() +
-                             (grow ? nodes_.chunk_bytes() : 0) +
-                             2 * (open_.bytes() + bdm_.chain_bytes());
+    // Charge what this expansion may add in advance so the budget holds.
+    const size_t projected =
+        MemoryBytes() + (grow_nodes ? nodes_.chunk_bytes() : 0) +
+        (grow_chain ? IncrementalBdm::kChainGrowthBytes : 0) +
+        open_.growth_bound(extra);
     if (static_cast<int64_t>(projected) > budget) return false;
   }
-  return !grow || nodes_.Grow();
+  return (!grow_nodes || nodes_.Grow()) &&
+         (!grow_chain || bdm_.ReserveBlocks(extra)) && open_.Reserve(extra);
 }
 
 void PlanSearch::Emit(uint32_t id) {

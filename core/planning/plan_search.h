@@ -47,7 +47,7 @@
 #include "core/complexity/bdm.h"
 #include "core/complexity/ctm_table.h"
 #include "core/complexity/incremental_bdm.h"
-#include "core/planning/chunk_pool.h"
+#include "core/memory/chunk_pool.h"
 #include "core/planning/completion_bound.h"
 #include "core/planning/dynamic_programming.h"
 #include "core/planning/node_arena.h"
@@ -125,6 +125,9 @@ class PlanSearch {
   size_t MemoryBytes() const;
   void Emit(uint32_t node);
 
+  // Declared first: outlives the chain in bdm_ and nodes_, whose blocks it
+  // takes back.
+  std::shared_ptr<ChunkPool> chunk_pool_;
   std::shared_ptr<const Automaton> automaton_;
   std::shared_ptr<const DpSolution> dp_;
   std::shared_ptr<const CompletionBound> bound_;  // kCopsExact, kPsi
@@ -135,8 +138,7 @@ class PlanSearch {
   uint64_t all_actions_;
   double beta_;
 
-  std::shared_ptr<ChunkPool> chunk_pool_;  // declared first: outlives nodes_
-  NodeArena nodes_;                        // kPsi: payload = reward lost so far
+  NodeArena nodes_;  // kPsi: payload = reward lost so far
   OpenList open_;
   PlanResult solution_;
 

@@ -4,6 +4,7 @@ kplan_add_test(planning_test
     cops_vector_test.cc
     dynamic_programming_test.cc
     exact_search_test.cc
+    open_list_test.cc
     plan_search_test.cc
     scap_test.cc
   LIBS kplan_test_support)

@@ -1,6 +1,6 @@
 // ChunkPool: reuse, the retention bound, release of idle chunks, and a search
 // that draws its arena from a pool finds exactly what one without does.
-#include "core/planning/chunk_pool.h"
+#include "core/memory/chunk_pool.h"
 
 #include <cstring>
 #include <vector>

@@ -1,4 +1,4 @@
-#include "core/planning/chunk_pool.h"
+#include "core/memory/chunk_pool.h"
 
 #include <algorithm>
 #include <cstdint>

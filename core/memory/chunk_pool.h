@@ -1,7 +1,8 @@
-// ChunkPool: a bounded, thread-safe free list of the 2 MiB blocks NodeArena
-// stores nodes in, shared by the searches of one process.
+// ChunkPool: a bounded, thread-safe free list of the 2 MiB blocks that
+// ChunkedArray (a search's nodes, BDM chain and open-list segments) stores
+// its elements in, shared by the searches of one process.
 //
-// A search touches every byte of its arena once. Fresh blocks cost a page
+// A search touches every byte of its blocks once. Fresh blocks cost a page
 // fault and the kernel's zeroing of every page, which made a served COPS
 // search about 2.5x slower than the same search on a warm heap; a finished
 // search gives its blocks back here and the next search reuses those already
@@ -15,8 +16,8 @@
 // aligned; on Linux each is its own mapping (advised as a transparent huge
 // page), elsewhere from std::aligned_alloc. They hold arbitrary bytes when
 // handed out.
-#ifndef KPLAN_CORE_PLANNING_CHUNK_POOL_H_
-#define KPLAN_CORE_PLANNING_CHUNK_POOL_H_
+#ifndef KPLAN_CORE_MEMORY_CHUNK_POOL_H_
+#define KPLAN_CORE_MEMORY_CHUNK_POOL_H_
 
 #include <cstddef>
 #include <mutex>
@@ -61,4 +62,4 @@ class ChunkPool {
 
 }  // namespace kplan
 
-#endif  // KPLAN_CORE_PLANNING_CHUNK_POOL_H_
+#endif  // KPLAN_CORE_MEMORY_CHUNK_POOL_H_

@@ -1,0 +1,2 @@
+target_sources(kplan_core PRIVATE
+  chunk_pool.cc)

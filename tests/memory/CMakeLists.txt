@@ -1,0 +1,3 @@
+kplan_add_test(memory_test
+  SOURCES
+    chunked_array_test.cc)

@@ -1,0 +1,78 @@
+// OpenList: pops in priority order with the documented tie rule (last pushed
+// first), across segment boundaries, recycling emptied segments and buckets;
+// checked against a reference ordered container on random operations.
+#include "core/planning/open_list.h"
+
+#include <cstdint>
+#include <map>
+#include <random>
+#include <vector>
+
+#include "gtest/gtest.h"
+
+namespace kplan {
+namespace {
+
+TEST(OpenListTest, EqualPrioritiesComeOutLastPushedFirst) {
+  OpenList open;
+  for (uint32_t n = 0; n < 100; ++n) open.Push(n % 2 == 0 ? 1.0 : 2.0, n);
+  open.Push(-0.0, 500);  // -0 and +0 are one priority
+  open.Push(0.0, 501);
+  std::vector<uint32_t> order;
+  while (!open.empty()) {
+    order.push_back(open.top_node());
+    open.Pop();
+  }
+  ASSERT_EQ(order.size(), 102u);
+  EXPECT_EQ(order[0], 501u);
+  EXPECT_EQ(order[1], 500u);
+  for (int i = 0; i < 50; ++i) {
+    EXPECT_EQ(order[2 + i], 98u - 2 * i);   // priority 1, 50 of them
+    EXPECT_EQ(order[52 + i], 99u - 2 * i);  // priority 2
+  }
+}
+
+TEST(OpenListTest, AgreesWithAnOrderedReferenceOnRandomOperations) {
+  std::mt19937 rng(11);
+  OpenList open;
+  ASSERT_TRUE(open.Reserve(4));
+  // priority -> stack of nodes: the reference of the tie rule.
+  std::map<double, std::vector<uint32_t>> reference;
+  size_t size = 0;
+  uint32_t next = 0;
+  for (int step = 0; step < 200000; ++step) {
+    // Phases that grow, then drain, so segments are emptied and reused.
+    const bool grow = (step / 20000) % 2 == 0;
+    if (size == 0 || rng() % 10 < (grow ? 7u : 3u)) {
+      const double p = static_cast<double>(rng() % 40) / 4;
+      open.Push(p, next);
+      reference[p].push_back(next);
+      ++next;
+      ++size;
+    } else {
+      auto it = reference.begin();
+      ASSERT_EQ(open.top_priority(), it->first) << step;
+      ASSERT_EQ(open.top_node(), it->second.back()) << step;
+      open.Pop();
+      it->second.pop_back();
+      if (it->second.empty()) reference.erase(it);
+      --size;
+    }
+    ASSERT_EQ(open.size(), size);
+  }
+  EXPECT_GT(open.bytes(), 0u);
+}
+
+TEST(OpenListTest, SegmentsOfADrainedListAreReused) {
+  // 300,000 entries fill 21,429 segments of one block (32,768 segments of
+  // 64 bytes); a second fill that did not reuse them would need a second.
+  OpenList open;
+  for (uint32_t n = 0; n < 300000; ++n) open.Push(n % 7, n);
+  const size_t bytes = open.bytes();
+  while (!open.empty()) open.Pop();
+  for (uint32_t n = 0; n < 300000; ++n) open.Push(n % 7, n);
+  EXPECT_LT(open.bytes(), bytes + ChunkPool::kChunkBytes);
+}
+
+}  // namespace
+}  // namespace kplan
