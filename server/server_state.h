@@ -11,8 +11,8 @@
 #include <memory>
 
 #include "core/complexity/ctm_table_set.h"
-#include "core/planning/admissible_set.h"
 #include "core/memory/chunk_pool.h"
+#include "core/planning/admissible_set.h"
 #include "core/planning/completion_bound.h"
 #include "core/planning/dynamic_programming.h"
 #include "core/planning/stage_classes.h"
