@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <new>
 
 #include "absl/status/status.h"
 
@@ -61,8 +60,7 @@ void IncrementalBdm::CompleteBlock(BdmPrefix& p, uint64_t code,
   }
   const uint32_t count = earlier + 1;
   // Searches reserve ahead; other callers grow here, as a vector would.
-  if (!chain_.HasRoom(1) && !chain_.Grow()) throw std::bad_alloc();
-  chain_.Append(
+  chain_.PushBack(
       ChainEntry{code, index, p.chain, std::max(max_count, count), count});
   p.chain = static_cast<uint32_t>(chain_.size());
 }

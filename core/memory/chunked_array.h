@@ -16,6 +16,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <new>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -82,6 +83,14 @@ class ChunkedArray {
     const size_t i = size_++;
     (*this)[i] = value;
     return i;
+  }
+
+  // Append() that grows first when full and, like std::vector::push_back,
+  // throws std::bad_alloc when out of memory: for callers that did not
+  // reserve ahead.
+  size_t PushBack(const T& value) {
+    if (!HasRoom(1) && !Grow()) throw std::bad_alloc();
+    return Append(value);
   }
 
   // REQUIRES: i < capacity(). Elements past size() hold arbitrary bytes

@@ -25,7 +25,6 @@
 #include <bit>
 #include <cstddef>
 #include <cstdint>
-#include <new>
 #include <vector>
 
 #include "absl/container/flat_hash_map.h"
@@ -146,8 +145,7 @@ class OpenList {
       return s;
     }
     // Searches reserve ahead; other callers grow here, as a vector would.
-    if (!segments_.HasRoom(1) && !segments_.Grow()) throw std::bad_alloc();
-    return static_cast<uint32_t>(segments_.Append(Segment{}));
+    return static_cast<uint32_t>(segments_.PushBack(Segment{}));
   }
 
   static uint64_t Key(double priority) {

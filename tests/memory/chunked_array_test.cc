@@ -42,6 +42,16 @@ TEST(ChunkedArrayTest, GrowingNeverMovesAnElement) {
   }
 }
 
+TEST(ChunkedArrayTest, PushBackGrowsWhenFull) {
+  ChunkedArray<uint32_t> array;
+  constexpr size_t kPer = ChunkedArray<uint32_t>::kPerChunk;
+  for (size_t i = 0; i <= kPer; ++i) {
+    EXPECT_EQ(array.PushBack(static_cast<uint32_t>(i)), i);
+  }
+  EXPECT_EQ(array.bytes(), 2 * ChunkPool::kChunkBytes);
+  EXPECT_EQ(array[kPer], kPer);
+}
+
 TEST(ChunkedArrayTest, BlocksGoBackToThePoolAndClearKeepsThem) {
   ChunkPool pool(8 * ChunkPool::kChunkBytes);
   {
