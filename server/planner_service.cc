@@ -142,6 +142,8 @@ grpc::Status PlannerService::GetServerInfo(
   limits->set_max_nodes(l.max_nodes);
   limits->set_max_memory_bytes(l.max_memory_bytes);
   limits->set_max_concurrent_searches(l.max_concurrent_searches);
+  limits->set_max_server_memory_bytes(l.max_server_memory_bytes);
+  limits->set_max_response_bytes(l.max_response_bytes);
   return log.Finish(grpc::Status::OK);
 }
 

@@ -19,6 +19,12 @@ struct ServerLimits {
   int64_t max_memory_bytes = int64_t{4} << 30;
   // Searches (Cops, Plan, Scap) running at once; more get RESOURCE_EXHAUSTED.
   int max_concurrent_searches = 8;
+  // Bound on the whole server: running requests' memory budgets + caches +
+  // the chunk pool (main.cc derives the default from the cgroup limit or the
+  // machine's memory). Checked at admission.
+  int64_t max_server_memory_bytes = int64_t{16} << 30;
+  // Largest response message; checked (estimated) before work starts.
+  int64_t max_response_bytes = 16 << 20;
 };
 
 }  // namespace kplan::server
