@@ -8,8 +8,10 @@ target_link_libraries(kplan_core PUBLIC
   absl::random_random)
 
 # One folder per concept; each adds its sources with target_sources().
-# memory/ (chunked storage shared by complexity and planning) is always built.
+# memory/ (chunked storage shared by complexity and planning) and util/
+# (helpers every module uses) are always built.
 add_subdirectory(memory)
+add_subdirectory(util)
 foreach(module ${KPLAN_MODULES})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})

@@ -5,6 +5,7 @@
 #include "absl/strings/str_format.h"
 #include "google/protobuf/io/coded_stream.h"
 #include "google/protobuf/io/zero_copy_stream_impl_lite.h"
+#include "server/enum_check.h"
 
 namespace kplan::server {
 namespace {
@@ -26,6 +27,7 @@ absl::Status CheckSize(int64_t states, int64_t actions, int64_t horizon,
   return absl::OkStatus();
 }
 
+// REQUIRES: CheckEnum(set) is OK.
 GridActions ToCore(v1::GridActionSet set) {
   switch (set) {
     case v1::GRID_ACTION_SET_FOUR:
@@ -34,7 +36,9 @@ GridActions ToCore(v1::GridActionSet set) {
       return GridActions::kEight;
     case v1::GRID_ACTION_SET_NINE:
       return GridActions::kNine;
-    default:
+    case v1::GRID_ACTION_SET_UNSPECIFIED:
+    case v1::GRID_ACTION_SET_FIVE:
+    default:  // the generated sentinels
       return GridActions::kFive;
   }
 }
@@ -102,6 +106,14 @@ v1::GridWorld ToProto(const GridSpec& spec) {
 }
 
 absl::StatusOr<GridSpec> ToGridSpec(const v1::GridWorld& proto) {
+  if (absl::Status s = CheckEnum(proto.preset(), "automaton.grid.preset");
+      !s.ok()) {
+    return s;
+  }
+  if (absl::Status s = CheckEnum(proto.actions(), "automaton.grid.actions");
+      !s.ok()) {
+    return s;
+  }
   const GridActions actions = ToCore(proto.actions());
   GridSpec spec;
   switch (proto.preset()) {
@@ -121,9 +133,8 @@ absl::StatusOr<GridSpec> ToGridSpec(const v1::GridWorld& proto) {
     case v1::GRID_PRESET_EVAL2_CENTER:
       spec = Eval2Center(actions);
       break;
-    default:
-      return absl::InvalidArgumentError(absl::StrFormat(
-          "automaton.grid.preset: unknown value %d", proto.preset()));
+    default:  // the generated sentinels; CheckEnum refused them
+      break;
   }
   spec.actions = actions;
   if (proto.has_size()) spec.width = spec.height = proto.size();

@@ -6,6 +6,9 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "core/complexity/lz76.h"
+#include "core/complexity/symbols.h"
+#include "core/util/quote.h"
+#include "server/enum_check.h"
 
 namespace kplan::server {
 namespace {
@@ -19,6 +22,7 @@ absl::Status Prefixed(const absl::Status& s) {
 }
 
 absl::StatusOr<Partition> ToCore(v1::Partition p) {
+  if (absl::Status s = CheckEnum(p, "estimator.partition"); !s.ok()) return s;
   switch (p) {
     case v1::PARTITION_UNSPECIFIED:
     case v1::PARTITION_RECURSIVE:
@@ -27,9 +31,8 @@ absl::StatusOr<Partition> ToCore(v1::Partition p) {
       return Partition::kIgnore;
     case v1::PARTITION_CORRELATED:
       return Partition::kCorrelated;
-    default:
-      return absl::InvalidArgumentError(
-          absl::StrFormat("estimator.partition: unknown value %d", p));
+    default:  // the generated sentinels; CheckEnum refused them
+      return Partition::kRecursive;
   }
 }
 
@@ -47,11 +50,7 @@ v1::Partition ToProto(Partition p) {
 
 absl::StatusOr<ResolvedEstimator> ResolveLz76(const v1::Estimator& proto) {
   const int alphabet = proto.has_alphabet() ? proto.alphabet() : kMaxAlphabet;
-  if (alphabet < kMinAlphabet || alphabet > kMaxAlphabet) {
-    return absl::InvalidArgumentError(
-        absl::StrFormat("estimator.alphabet must be in %d..%d, got %d",
-                        kMinAlphabet, kMaxAlphabet, alphabet));
-  }
+  if (absl::Status s = CheckAlphabet(alphabet); !s.ok()) return Prefixed(s);
   ResolvedEstimator out;
   out.estimator = std::make_unique<Lz76Estimator>(alphabet);
   out.effective.set_kind(v1::ESTIMATOR_KIND_LZ76);
@@ -63,16 +62,10 @@ absl::StatusOr<ResolvedEstimator> ResolveLz76(const v1::Estimator& proto) {
 
 absl::StatusOr<ResolvedEstimator> ResolveEstimator(const v1::Estimator& proto,
                                                    const CtmTableSet& tables) {
-  switch (proto.kind()) {
-    case v1::ESTIMATOR_KIND_LZ76:
-      return ResolveLz76(proto);
-    case v1::ESTIMATOR_KIND_UNSPECIFIED:
-    case v1::ESTIMATOR_KIND_BDM:
-      break;
-    default:
-      return absl::InvalidArgumentError(
-          absl::StrFormat("estimator.kind: unknown value %d", proto.kind()));
+  if (absl::Status s = CheckEnum(proto.kind(), "estimator.kind"); !s.ok()) {
+    return s;
   }
+  if (proto.kind() == v1::ESTIMATOR_KIND_LZ76) return ResolveLz76(proto);
   if (proto.table().empty()) {
     return absl::InvalidArgumentError(
         absl::StrCat("estimator.table is required for BDM; loaded tables: ",
@@ -81,8 +74,8 @@ absl::StatusOr<ResolvedEstimator> ResolveEstimator(const v1::Estimator& proto,
   std::shared_ptr<const CtmTable> table = tables.Find(proto.table());
   if (table == nullptr) {
     return absl::InvalidArgumentError(absl::StrFormat(
-        "estimator.table \"%s\" is not loaded; loaded tables: %s",
-        proto.table(), tables.empty() ? "(none)" : tables.Names()));
+        "estimator.table %s is not loaded; loaded tables: %s",
+        Quote(proto.table()), tables.empty() ? "(none)" : tables.Names()));
   }
   if (proto.has_alphabet() && proto.alphabet() != table->alphabet()) {
     return absl::InvalidArgumentError(absl::StrFormat(

@@ -4,9 +4,10 @@
 #include <vector>
 
 #include "absl/status/status.h"
-#include "absl/strings/escaping.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "core/complexity/symbols.h"
+#include "core/util/quote.h"
 #include "server/estimator_mapping.h"
 #include "server/planning_handlers.h"
 #include "server/request_log.h"
@@ -17,7 +18,7 @@ namespace kplan::server {
 grpc::Status ToGrpc(const absl::Status& status) {
   if (status.ok()) return grpc::Status::OK;
   return grpc::Status(static_cast<grpc::StatusCode>(status.code()),
-                      std::string(status.message()));
+                      Truncate(status.message(), kMaxStatusMessageBytes));
 }
 
 PlannerService::PlannerService(const CtmTableSet* tables, ServerLimits limits,
@@ -61,21 +62,14 @@ grpc::Status PlannerService::Estimate(
           absl::StrFormat("sequences[%d] has %d symbols; the limit is %d", i,
                           digits.size(), state_.limits.max_sequence_length));
     }
-    symbols.resize(digits.size());
-    for (size_t j = 0; j < digits.size(); ++j) {
-      const int d = digits[j] - '0';
-      if (d < 0 || d >= alphabet) {
-        return grpc::Status(
-            grpc::StatusCode::INVALID_ARGUMENT,
-            absl::StrFormat(
-                "sequences[%d]: symbol '%s' at position %d is "
-                "outside the alphabet 0..%d of %s",
-                i, absl::CHexEscape(digits.substr(j, 1)), j, alphabet - 1,
-                resolved->bdm != nullptr
-                    ? absl::StrCat("table ", resolved->bdm->table().name())
-                    : std::string("the LZ76 estimator")));
-      }
-      symbols[j] = static_cast<Symbol>(d);
+    if (absl::Status s = ParseDigits(digits, alphabet, &symbols); !s.ok()) {
+      return grpc::Status(
+          grpc::StatusCode::INVALID_ARGUMENT,
+          absl::StrFormat(
+              "sequences[%d]: %s of %s", i, s.message(),
+              resolved->bdm != nullptr
+                  ? absl::StrCat("table ", resolved->bdm->table().name())
+                  : std::string("the LZ76 estimator")));
     }
     v1::ComplexityResult* result = response->add_results();
     if (request.include_blocks()) {

@@ -9,6 +9,7 @@
 #ifndef KPLAN_SERVER_PLANNER_SERVICE_H_
 #define KPLAN_SERVER_PLANNER_SERVICE_H_
 
+#include <cstddef>
 #include <memory>
 
 #include "core/complexity/ctm_table_set.h"
@@ -57,7 +58,15 @@ class PlannerService final : public v1::Planner::Service {
   ServerState state_;
 };
 
-// absl::Status -> grpc::Status, keeping the code and message.
+// Longest status message the server sends. The message travels in HTTP/2
+// trailers, which gRPC refuses past a few KiB (the caller would see
+// RESOURCE_EXHAUSTED "received initial metadata size exceeds limit" instead
+// of the real error). Messages quote user strings bounded (core/util/
+// quote.h); this cap is the last line of defence.
+inline constexpr size_t kMaxStatusMessageBytes = 1024;
+
+// absl::Status -> grpc::Status, keeping the code and the message (cut to
+// kMaxStatusMessageBytes, see Truncate() in core/util/quote.h).
 grpc::Status ToGrpc(const absl::Status& status);
 
 }  // namespace kplan::server

@@ -1,9 +1,9 @@
 #include "server/request_log.h"
 
 #include "absl/status/status.h"
-#include "absl/strings/escaping.h"
 #include "absl/strings/str_cat.h"
-#include "absl/strings/str_format.h"
+#include "core/util/quote.h"
+#include "server/planner_service.h"
 #include "spdlog/spdlog.h"
 
 namespace kplan::server {
@@ -27,8 +27,8 @@ void RequestLog::Add(const char* key, int64_t value) {
   absl::StrAppend(&fields_, " ", key, "=", value);
 }
 
-void RequestLog::Add(const char* key, const std::string& value) {
-  absl::StrAppend(&fields_, " ", key, "=", value);
+void RequestLog::Add(const char* key, absl::string_view value) {
+  absl::StrAppend(&fields_, " ", key, "=", QuoteIfNeeded(value));
 }
 
 grpc::Status RequestLog::Finish(const grpc::Status& status) {
@@ -40,13 +40,16 @@ grpc::Status RequestLog::Finish(const grpc::Status& status) {
   }
   if (status.ok()) {
     spdlog::info("method={} peer={} code=OK latency_ms={:.3f}{}", method_,
-                 peer_, ms, fields_);
-  } else {
-    spdlog::warn("method={} peer={} code={} latency_ms={:.3f}{} error=\"{}\"",
-                 method_, peer_, CodeName(status.error_code()), ms, fields_,
-                 absl::CEscape(status.error_message()));
+                 QuoteIfNeeded(peer_), ms, fields_);
+    return status;
   }
-  return status;
+  spdlog::warn("method={} peer={} code={} latency_ms={:.3f}{} error={}",
+               method_, QuoteIfNeeded(peer_), CodeName(status.error_code()), ms,
+               fields_, Quote(status.error_message(), kMaxStatusMessageBytes));
+  if (status.error_message().size() <= kMaxStatusMessageBytes) return status;
+  return grpc::Status(status.error_code(),
+                      Truncate(status.error_message(), kMaxStatusMessageBytes),
+                      status.error_details());
 }
 
 }  // namespace kplan::server

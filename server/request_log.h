@@ -3,11 +3,18 @@
 // Create one at the top of a handler; add fields as they become known; call
 // Finish() with the status the handler returns. One per request; not shared
 // across threads.
+//
+// Every string value may come from the caller (a table name), so the line
+// never holds it raw: a value is written bare only when it is short and made
+// of [A-Za-z0-9] and "-_.:/+@%[]", otherwise C-escaped, quoted and cut to 128
+// bytes (QuoteIfNeeded in core/util/quote.h); the error message likewise, cut
+// to 1 KiB. One request is one line, whatever it sent.
 #ifndef KPLAN_SERVER_REQUEST_LOG_H_
 #define KPLAN_SERVER_REQUEST_LOG_H_
 
 #include <string>
 
+#include "absl/strings/string_view.h"
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
 #include "grpcpp/grpcpp.h"
@@ -22,10 +29,11 @@ class RequestLog {
              Metrics* metrics = nullptr);
 
   void Add(const char* key, int64_t value);
-  void Add(const char* key, const std::string& value);
+  void Add(const char* key, absl::string_view value);
 
   // Logs "method=... peer=... code=... latency_ms=... <fields>" and returns
-  // `status` unchanged, so handlers can `return log.Finish(status);`.
+  // `status`, its message cut to kMaxStatusMessageBytes (planner_service.h),
+  // so handlers can `return log.Finish(status);`.
   grpc::Status Finish(const grpc::Status& status);
 
  private:

@@ -6,6 +6,7 @@
 
 #include "absl/container/flat_hash_set.h"
 #include "absl/strings/str_format.h"
+#include "core/util/quote.h"
 
 namespace kplan {
 
@@ -27,9 +28,15 @@ absl::StatusOr<Automaton> Automaton::Create(AutomatonSpec spec) {
       return absl::InvalidArgumentError(
           absl::StrFormat("action_names[%d] must not be empty", a));
     }
-    if (!names.insert(name).second) {
+    if (name.size() > kMaxActionNameBytes) {
       return absl::InvalidArgumentError(absl::StrFormat(
-          "action_names[%d] duplicates an earlier name, got \"%s\"", a, name));
+          "action_names[%d] must be at most %d bytes long, got %d bytes: %s", a,
+          kMaxActionNameBytes, name.size(), Quote(name)));
+    }
+    if (!names.insert(name).second) {
+      return absl::InvalidArgumentError(
+          absl::StrFormat("action_names[%d] duplicates an earlier name, got %s",
+                          a, Quote(name)));
     }
   }
   if (spec.horizon < 0) {
@@ -108,6 +115,7 @@ absl::StatusOr<Automaton> Automaton::Create(AutomatonSpec spec) {
         "finite",
         spec.horizon + 1));
   }
+  m.reward_bound_ = reward_bound;
   m.reward_ = std::move(spec.reward);
   m.action_names_ = std::move(spec.action_names);
   return m;

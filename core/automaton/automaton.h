@@ -41,11 +41,15 @@ class Automaton {
   static constexpr int64_t kMaxStates = int64_t{1} << 28;
   static constexpr int64_t kMaxSize = int64_t{1} << 30;
   static constexpr int kMaxActions = 64;
+  // Longest action name, in bytes: names are labels (the grid's are at most
+  // 10 bytes) echoed in every solution, not payloads.
+  static constexpr int kMaxActionNameBytes = 64;
 
   // INVALID_ARGUMENT naming the field and the value for: num_states < 1 or
-  // > kMaxStates; no actions or more than kMaxActions; an empty or duplicate
-  // action name; horizon < 0; start_state out of range; a layer count other
-  // than 1 or horizon + 1; a layer of the wrong size; a next state out of
+  // > kMaxStates; no actions or more than kMaxActions; an empty, duplicate
+  // or longer than kMaxActionNameBytes action name (quoted, see
+  // core/util/quote.h); horizon < 0; start_state out of range; a layer count
+  // other than 1 or horizon + 1; a layer of the wrong size; a next state out of
   // range; a non-finite reward, or rewards whose largest total over the
   // horizon overflows a double; |S| * |A| * (T + 1) > kMaxSize.
   static absl::StatusOr<Automaton> Create(AutomatonSpec spec);
@@ -58,6 +62,9 @@ class Automaton {
   StateId start_state() const { return start_state_; }
   const std::vector<std::string>& action_names() const { return action_names_; }
   bool stationary() const { return next_.size() == 1; }
+  // Sum over the steps of each step's largest |reward|: bounds |R| of every
+  // run and every value the DP forms (finite by Create()'s rule).
+  double reward_bound() const { return reward_bound_; }
 
   // REQUIRES: 0 <= t <= horizon(), s < num_states(), a < num_actions().
   StateId Next(int t, StateId s, ActionId a) const {
@@ -93,6 +100,7 @@ class Automaton {
   std::vector<std::string> action_names_;
   std::vector<std::vector<StateId>> next_;
   std::vector<std::vector<double>> reward_;
+  double reward_bound_ = 0;
 };
 
 }  // namespace kplan

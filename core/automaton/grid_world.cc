@@ -4,6 +4,7 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/str_format.h"
+#include "core/util/quote.h"
 
 namespace kplan {
 namespace {
@@ -57,7 +58,7 @@ absl::StatusOr<GridActions> ParseGridActions(absl::string_view name) {
   if (name == "8") return GridActions::kEight;
   if (name == "9") return GridActions::kNine;
   return absl::InvalidArgumentError(absl::StrFormat(
-      "grid actions must be one of 4, 5, 8, 9, got \"%s\"", name));
+      "grid actions must be one of 4, 5, 8, 9, got %s", Quote(name)));
 }
 
 int GridActionCount(GridActions actions) {

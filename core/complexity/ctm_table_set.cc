@@ -9,6 +9,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "core/complexity/ctm_table_io.h"
+#include "core/util/quote.h"
 
 namespace kplan {
 
@@ -23,8 +24,8 @@ absl::Status CtmTableSet::AddDirectory(const std::string& dir) {
     }
   }
   if (ec) {
-    return absl::NotFoundError(
-        absl::StrCat("cannot read CTM directory ", dir, ": ", ec.message()));
+    return absl::NotFoundError(absl::StrCat("cannot read CTM directory ",
+                                            Quote(dir), ": ", ec.message()));
   }
   std::sort(paths.begin(), paths.end());
   for (const std::string& path : paths) {
@@ -43,7 +44,7 @@ absl::Status CtmTableSet::Add(std::shared_ptr<const CtmTable> table) {
   const std::string name = table->name();
   if (!tables_.emplace(name, std::move(table)).second) {
     return absl::AlreadyExistsError(
-        absl::StrCat("a CTM table named ", name, " is already loaded"));
+        absl::StrCat("a CTM table named ", Quote(name), " is already loaded"));
   }
   return absl::OkStatus();
 }

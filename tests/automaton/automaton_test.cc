@@ -100,6 +100,38 @@ TEST(AutomatonTest, ErrorsNameTheFieldAndValue) {
   }
 }
 
+// Action names are labels of at most kMaxActionNameBytes bytes; errors show
+// them escaped and bounded (core/util/quote.h).
+TEST(AutomatonTest, ActionNamesAreBoundedAndQuoted) {
+  AutomatonSpec spec = TwoStates(3);
+  spec.action_names[1] = std::string(Automaton::kMaxActionNameBytes, 'a');
+  EXPECT_TRUE(Automaton::Create(spec).ok());
+
+  spec.action_names[1] = std::string(Automaton::kMaxActionNameBytes + 1, 'a');
+  absl::StatusOr<Automaton> m = Automaton::Create(spec);
+  ASSERT_FALSE(m.ok());
+  EXPECT_EQ(m.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(m.status().message(),
+              HasSubstr("action_names[1] must be at most 64 bytes long, got "
+                        "65 bytes"));
+
+  spec.action_names[1] = "\n\x1b[31m" + std::string(9000, 'x');
+  m = Automaton::Create(spec);
+  ASSERT_FALSE(m.ok());
+  EXPECT_THAT(m.status().message(), HasSubstr("got 9006 bytes"));
+  EXPECT_THAT(m.status().message(), HasSubstr("\"\\n\\x1b[31mxxx"));
+  EXPECT_THAT(m.status().message(), HasSubstr("...\" (9006 bytes)"));
+  EXPECT_LT(m.status().message().size(), 400u);
+  EXPECT_EQ(m.status().message().find('\n'), absl::string_view::npos);
+
+  spec.action_names = {"st\"ay", "st\"ay"};
+  m = Automaton::Create(spec);
+  ASSERT_FALSE(m.ok());
+  EXPECT_THAT(m.status().message(),
+              HasSubstr("action_names[1] duplicates an earlier name, got "
+                        "\"st\\\"ay\""));
+}
+
 // The largest rewards whose totals stay finite are accepted, and the DP then
 // finds every optimal action (its tolerance test needs a finite best value).
 TEST(AutomatonTest, HugeRewardsWithFiniteTotalsAreAccepted) {

@@ -5,4 +5,5 @@ kplan_add_test(complexity_test SOURCES
   incremental_bdm_test.cc
   lz76_test.cc
   pybdm_vectors_test.cc
+  symbols_test.cc
   LIBS kplan_test_support)

@@ -4,7 +4,11 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <string>
+#include <vector>
 
+#include "absl/strings/match.h"
+#include "absl/strings/str_split.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "test_server.h"
@@ -50,6 +54,10 @@ v1::InlineAutomaton Chain() {
   }
   return m;
 }
+
+// A name of 9006 bytes that, printed raw, would end a log line and turn a
+// terminal red.
+std::string HostileName() { return "\n\x1b[31m" + std::string(9000, 'x'); }
 
 using C = v1::CopsRequest;
 using P = v1::PlanRequest;
@@ -227,6 +235,41 @@ std::vector<Case> Catalogue() {
        },
        kInvalid,
        {"automaton.inline.start_state", "got 5"}},
+      {"inline: action name over 64 bytes",
+       Rpc::kCops,
+       [](C& c, P&, S&) {
+         *c.mutable_automaton()->mutable_inline_() = Chain();
+         c.mutable_automaton()->mutable_inline_()->set_action_names(
+             1, std::string(65, 'a'));
+       },
+       kInvalid,
+       {"automaton.inline.action_names[1] must be at most 64 bytes long",
+        "got 65 bytes"}},
+      {"inline: action name of 9000 bytes with control characters",
+       Rpc::kCops,
+       [](C& c, P&, S&) {
+         *c.mutable_automaton()->mutable_inline_() = Chain();
+         c.mutable_automaton()->mutable_inline_()->set_action_names(
+             0, HostileName());
+       },
+       kInvalid,
+       {"automaton.inline.action_names[0]", "got 9006 bytes",
+        "\"\\n\\x1b[31mxxx", "...\" (9006 bytes)"}},
+      {"unknown grid action set",
+       Rpc::kCops,
+       [](C& c, P&, S&) {
+         c.mutable_automaton()->mutable_grid()->set_actions(
+             v1::GridActionSet(99));
+       },
+       kInvalid,
+       {"automaton.grid.actions: unknown value 99", "GRID_ACTION_SET_FIVE"}},
+      {"unknown grid preset",
+       Rpc::kSolve,
+       [](C& c, P&, S&) {
+         c.mutable_automaton()->mutable_grid()->set_preset(v1::GridPreset(42));
+       },
+       kInvalid,
+       {"automaton.grid.preset: unknown value 42"}},
       {"unknown table",
        Rpc::kCops,
        [](C& c, P&, S&) { c.mutable_estimator()->set_table("ctm-b7-d99"); },
@@ -240,6 +283,26 @@ std::vector<Case> Catalogue() {
        },
        kInvalid,
        {"estimator.table syn-b4", "alphabet 4", "5 actions"}},
+      {"table name of 9000 bytes with control characters",
+       Rpc::kPlan,
+       [](C& c, P&, S&) { c.mutable_estimator()->set_table(HostileName()); },
+       kInvalid,
+       {"estimator.table \"\\n\\x1b[31mxxx", "...\" (9006 bytes)",
+        "is not loaded"}},
+      {"unknown estimator kind",
+       Rpc::kCops,
+       [](C& c, P&, S&) {
+         c.mutable_estimator()->set_kind(v1::EstimatorKind(9));
+       },
+       kInvalid,
+       {"estimator.kind: unknown value 9", "ESTIMATOR_KIND_BDM"}},
+      {"unknown partition",
+       Rpc::kScap,
+       [](C& c, P&, S&) {
+         c.mutable_estimator()->set_partition(v1::Partition(5));
+       },
+       kInvalid,
+       {"estimator.partition: unknown value 5"}},
       {"LZ76 for a search",
        Rpc::kCops,
        [](C& c, P&, S&) {
@@ -342,7 +405,7 @@ std::vector<Case> Catalogue() {
        Rpc::kScap,
        [](C&, P&, S& s) { s.mutable_hard()->set_margin(-1); },
        kInvalid,
-       {"hard.margin must be >= 0", "got -1"}},
+       {"hard.margin must be", ">= 0", "got -1"}},
   };
 }
 
@@ -356,6 +419,15 @@ class InvalidSpecTest : public ::testing::TestWithParam<size_t> {
 };
 
 testing::TestServer* InvalidSpecTest::server_ = nullptr;
+
+// The server still answers after a refused request.
+void ExpectHealthy(testing::TestServer& server) {
+  grpc::ClientContext context;
+  v1::GetServerInfoRequest request;
+  v1::GetServerInfoResponse response;
+  EXPECT_TRUE(server.stub().GetServerInfo(&context, request, &response).ok());
+  EXPECT_EQ(response.tables_size(), 2);
+}
 
 template <typename Reader, typename Response>
 grpc::Status Drain(Reader& reader, Response& event) {
@@ -416,6 +488,10 @@ TEST_P(InvalidSpecTest, RejectedWithCodeAndFieldNamed) {
   for (const std::string& f : c.fragments) {
     EXPECT_THAT(status.error_message(), HasSubstr(f));
   }
+  // Whatever the request held, the message is short and one line.
+  EXPECT_LT(status.error_message().size(), 1024u);
+  EXPECT_EQ(status.error_message().find('\n'), std::string::npos);
+  ExpectHealthy(*server_);
 }
 
 INSTANTIATE_TEST_SUITE_P(Catalogue, InvalidSpecTest,
@@ -430,6 +506,91 @@ INSTANTIATE_TEST_SUITE_P(Catalogue, InvalidSpecTest,
                            }
                            return name;
                          });
+
+// EstimateComplexity's bad input, and what a hostile name leaves in the log:
+// escaped and bounded, never a raw newline or terminal escape.
+TEST(UserStringTest, EstimateComplexityAndTheRequestLog) {
+  testing::TestServer server;
+  ASSERT_TRUE(server.ok());
+  struct EstimateCase {
+    const char* name;
+    std::function<void(v1::EstimateComplexityRequest&)> mutate;
+    std::vector<std::string> fragments;
+  };
+  const std::vector<EstimateCase> cases = {
+      {"table name of 9000 bytes",
+       [](v1::EstimateComplexityRequest& r) {
+         r.mutable_estimator()->set_table(HostileName());
+       },
+       {"estimator.table \"\\n\\x1b[31mxxx", "...\" (9006 bytes)",
+        "is not loaded", "syn-b2, syn-b4"}},
+      {"control character in a sequence",
+       [](v1::EstimateComplexityRequest& r) { r.set_sequences(0, "01\n1"); },
+       {"sequences[0]: symbol '\\n' at position 2 is outside the alphabet "
+        "0..1 of table syn-b2"}},
+      {"unknown estimator kind",
+       [](v1::EstimateComplexityRequest& r) {
+         r.mutable_estimator()->set_kind(v1::EstimatorKind(-1));
+       },
+       {"estimator.kind: unknown value -1"}},
+      {"unknown partition",
+       [](v1::EstimateComplexityRequest& r) {
+         r.mutable_estimator()->set_partition(v1::Partition(77));
+       },
+       {"estimator.partition: unknown value 77", "PARTITION_RECURSIVE (2)"}},
+      {"LZ76 alphabet out of range",
+       [](v1::EstimateComplexityRequest& r) {
+         r.mutable_estimator()->set_kind(v1::ESTIMATOR_KIND_LZ76);
+         r.mutable_estimator()->set_alphabet(12);
+       },
+       {"estimator.alphabet must be in 2..9, got 12"}},
+  };
+  for (const EstimateCase& c : cases) {
+    SCOPED_TRACE(c.name);
+    v1::EstimateComplexityRequest request;
+    request.mutable_estimator()->set_table("syn-b2");
+    request.add_sequences("0101");
+    c.mutate(request);
+    grpc::ClientContext context;
+    v1::EstimateComplexityResponse response;
+    grpc::Status status =
+        server.stub().EstimateComplexity(&context, request, &response);
+    EXPECT_EQ(status.error_code(), kInvalid) << status.error_message();
+    for (const std::string& f : c.fragments) {
+      EXPECT_THAT(status.error_message(), HasSubstr(f));
+    }
+    EXPECT_LT(status.error_message().size(), 1024u);
+    ExpectHealthy(server);
+  }
+  // An action name too, through a streaming RPC.
+  v1::CopsRequest cops;
+  *cops.mutable_automaton()->mutable_inline_() = Chain();
+  cops.mutable_automaton()->mutable_inline_()->set_action_names(0,
+                                                                HostileName());
+  cops.mutable_estimator()->set_table(HostileName());
+  grpc::ClientContext context;
+  auto reader = server.stub().Cops(&context, cops);
+  v1::CopsResponse event;
+  EXPECT_EQ(Drain(reader, event).error_code(), kInvalid);
+  ExpectHealthy(server);
+
+  // Every handler logs its line before answering, so the log is complete.
+  const std::string log = server.process().Log();
+  EXPECT_EQ(log.find('\x1b'), std::string::npos);
+  EXPECT_EQ(log.find("xxxxxxxxxx\n"), std::string::npos);
+  int estimate_lines = 0;
+  for (absl::string_view line : absl::StrSplit(log, '\n')) {
+    EXPECT_LT(line.size(), 4096u) << line.substr(0, 200);
+    // No line starts with what followed the name's newline.
+    EXPECT_FALSE(absl::StartsWith(line, "[31m")) << line.substr(0, 200);
+    if (absl::StrContains(line, "method=EstimateComplexity") &&
+        absl::StrContains(line, "table=\"\\n\\x1b[31mxxx")) {
+      ++estimate_lines;
+      EXPECT_THAT(line, HasSubstr("...\" (9006 bytes)"));
+    }
+  }
+  EXPECT_EQ(estimate_lines, 1) << log.substr(0, 4000);
+}
 
 }  // namespace
 }  // namespace kplan

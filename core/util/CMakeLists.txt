@@ -1,0 +1,1 @@
+target_sources(kplan_core PRIVATE quote.cc)
