@@ -12,6 +12,8 @@ target_link_libraries(kplan_core PUBLIC
 # (helpers every module uses) are always built.
 add_subdirectory(memory)
 add_subdirectory(util)
+# budget/ (the limits every long loop polls) likewise.
+add_subdirectory(budget)
 foreach(module ${KPLAN_MODULES})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})

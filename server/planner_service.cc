@@ -145,7 +145,8 @@ grpc::Status PlannerService::SolveOptimal(
     grpc::ServerContext* context, const v1::SolveOptimalRequest* request,
     v1::SolveOptimalResponse* response) {
   RequestLog log(context, "SolveOptimal", state_.metrics);
-  grpc::Status status = HandleSolveOptimal(state_, *request, response, log);
+  grpc::Status status =
+      HandleSolveOptimal(state_, context, *request, response, log);
   if (!status.ok()) response->Clear();
   return log.Finish(status);
 }

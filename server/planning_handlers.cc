@@ -7,45 +7,20 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/time/clock.h"
+#include "core/planning/objective_bounds.h"
 #include "core/planning/plan_search.h"
-#include "core/planning/scap.h"
+#include "server/admission.h"
 #include "server/automaton_mapping.h"
+#include "server/cached_values.h"
+#include "server/enum_check.h"
 #include "server/estimator_mapping.h"
 #include "server/planner_service.h"
+#include "server/request_sizes.h"
 #include "server/search_mapping.h"
 #include "server/search_stream.h"
 
 namespace kplan::server {
 namespace {
-
-grpc::Status Invalid(const std::string& message) {
-  return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, message);
-}
-
-grpc::Status Busy(const ServerState& state) {
-  return grpc::Status(
-      grpc::StatusCode::RESOURCE_EXHAUSTED,
-      absl::StrFormat("%d searches are running, this server's limit "
-                      "(--max_concurrent_searches); retry later",
-                      state.slots.capacity()));
-}
-
-std::string ConfigKey(const CtmTable& table, const BdmConfig& c) {
-  return absl::StrCat(table.name(), "|", PartitionName(c.partition), "|",
-                      c.block, "|", c.min_length, "|", c.shift);
-}
-
-absl::StatusOr<std::shared_ptr<const DpSolution>> CachedDp(
-    ServerState& state, const ResolvedAutomaton& automaton) {
-  return state.dp_cache.GetOrCompute(
-      automaton.content_key,
-      [&]() -> absl::StatusOr<std::shared_ptr<const DpSolution>> {
-        absl::StatusOr<DpSolution> dp = DpSolution::Solve(*automaton.automaton);
-        if (!dp.ok()) return dp.status();
-        return std::make_shared<const DpSolution>(*std::move(dp));
-      },
-      [](const DpSolution& dp) { return dp.bytes(); });
-}
 
 // A start state given by the request, or the automaton's.
 absl::StatusOr<int64_t> StartState(const ResolvedAutomaton& automaton, bool has,
@@ -80,86 +55,132 @@ absl::StatusOr<ResolvedEstimator> SearchEstimator(const ServerState& state,
   return resolved;
 }
 
-// Shared by Cops and Plan: everything up to a ready PlanSearch.
-struct PreparedSearch {
+// Everything a Cops or Plan request fixes, checked before it is admitted.
+struct ValidSearch {
   ResolvedAutomaton automaton;
-  SearchBudget budget;
+  ResolvedEstimator estimator;
+  SearchOptions options;
   absl::Duration interval;
-  std::unique_ptr<PlanSearch> search;
+  // Reserved at admission: search budget + automaton + DP.
+  int64_t memory_bytes = 0;
 };
 
-absl::StatusOr<PreparedSearch> PrepareSearch(
-    ServerState& state, grpc::ServerContext* context,
-    const v1::Automaton& automaton_proto, const v1::Estimator& estimator_proto,
-    const v1::SearchBudget& budget_proto, bool has_start, int32_t start,
-    bool has_interval, int32_t interval_ms, SearchMode mode, double beta,
-    RequestLog& log) {
-  PreparedSearch out;
+struct SearchFields {
+  const v1::Automaton* automaton;
+  const v1::Estimator* estimator;
+  const v1::SearchBudget* budget;
+  bool has_start;
+  int32_t start;
+  bool has_interval;
+  int32_t interval_ms;
+  SearchMode mode;
+  double beta;
+  bool include_action_names;
+};
+
+absl::StatusOr<ValidSearch> ValidateSearch(ServerState& state,
+                                           grpc::ServerContext* context,
+                                           const SearchFields& f) {
+  ValidSearch out;
   absl::StatusOr<ResolvedAutomaton> automaton =
-      ResolveAutomaton(automaton_proto, state.limits);
+      ResolveAutomaton(*f.automaton, state.limits);
   if (!automaton.ok()) return automaton.status();
   out.automaton = *std::move(automaton);
+  const Automaton& m = *out.automaton.automaton;
   absl::StatusOr<ResolvedEstimator> estimator =
-      SearchEstimator(state, estimator_proto, *out.automaton.automaton);
+      SearchEstimator(state, *f.estimator, m);
   if (!estimator.ok()) return estimator.status();
+  out.estimator = *std::move(estimator);
   absl::StatusOr<SearchBudget> budget =
-      ToCoreBudget(budget_proto, state.limits, /*default_results=*/30);
+      ToCoreBudget(*f.budget, state.limits, /*default_results=*/30);
   if (!budget.ok()) return budget.status();
   absl::StatusOr<absl::Duration> interval =
-      ProgressInterval(has_interval, interval_ms);
+      ProgressInterval(f.has_interval, f.interval_ms);
   if (!interval.ok()) return interval.status();
-  absl::StatusOr<int64_t> start_state =
-      StartState(out.automaton, has_start, start);
-  if (!start_state.ok()) return start_state.status();
-  if (mode == SearchMode::kPsi && !(std::isfinite(beta) && beta >= 0)) {
-    return absl::InvalidArgumentError(
-        absl::StrFormat("beta must be finite and >= 0, got %g", beta));
-  }
-  out.budget = *budget;
-  out.budget.deadline = absl::FromChrono(context->deadline());
   out.interval = *interval;
+  absl::StatusOr<int64_t> start_state =
+      StartState(out.automaton, f.has_start, f.start);
+  if (!start_state.ok()) return start_state.status();
+  if (f.mode == SearchMode::kPsi) {
+    if (absl::Status s =
+            CheckBeta(f.beta,
+                      MaxComplexityBits(*out.estimator.table,
+                                        out.estimator.bdm->config(), m.steps()),
+                      m.reward_bound(), "beta");
+        !s.ok()) {
+      return s;
+    }
+  }
+  const bool grid = out.automaton.grid.has_value();
+  if (absl::Status s = CheckResponseBytes(
+          RunBytes(m, grid, f.include_action_names), state.limits,
+          "one Solution", "the horizon or leave include_action_names unset");
+      !s.ok()) {
+    return s;
+  }
+  if (absl::Status s = CheckResponseBytes(
+          512 + ActionNamesBytes(m) + GridBytes(out.automaton.grid),
+          state.limits, "the Summary", "the action names or the room");
+      !s.ok()) {
+    return s;
+  }
+  out.options.mode = f.mode;
+  out.options.start_state = *start_state;
+  out.options.bdm = out.estimator.bdm->config();
+  out.options.beta = f.beta;
+  out.options.budget = *budget;
+  out.options.budget.deadline = absl::FromChrono(context->deadline());
+  out.memory_bytes = budget->max_memory_bytes + AutomatonBytes(m) +
+                     DpSolution::BytesFor(m.num_states(), m.horizon());
+  return out;
+}
 
-  SearchOptions options;
-  options.mode = mode;
-  options.start_state = *start_state;
-  options.bdm = estimator->bdm->config();
-  options.beta = beta;
-  options.budget = out.budget;
+grpc::Status Refused(const absl::Status& status) { return ToGrpc(status); }
+
+// Admits a validated search, builds it from the caches and streams it.
+template <typename Response>
+grpc::Status RunSearch(ServerState& state, grpc::ServerContext* context,
+                       ValidSearch& valid, bool include_action_names,
+                       grpc::ServerWriter<Response>* writer, RequestLog& log,
+                       const char* method) {
+  const Automaton& m = *valid.automaton.automaton;
+  absl::StatusOr<std::unique_ptr<Admission>> admission =
+      Admission::Admit(state, context, valid.memory_bytes,
+                       DpSolution::BytesFor(m.num_states(), m.horizon()),
+                       valid.options.budget.max_nodes);
+  if (!admission.ok()) return Refused(admission.status());
+  // Before the search is built, so the gauge drops only once its memory is
+  // freed (a reader of the gauge may then trust the process's RSS).
+  ActiveSearch active(state.metrics);
+  WorkBudget& budget = (*admission)->budget();
   SearchCaches caches;
   caches.chunk_pool = state.chunk_pool;
   absl::StatusOr<std::shared_ptr<const DpSolution>> dp =
-      CachedDp(state, out.automaton);
-  if (!dp.ok()) return dp.status();
+      CachedDp(state, valid.automaton, budget);
+  if (!dp.ok()) return ToGrpc(dp.status());
   caches.dp = *dp;
-  if (mode != SearchMode::kCopsPaper) {
-    const uint32_t steps = out.automaton.automaton->steps();
-    absl::StatusOr<std::shared_ptr<const CompletionBound>> bound =
-        state.bound_cache.GetOrCompute(
-            absl::StrCat(ConfigKey(*estimator->table, options.bdm), "|", steps),
-            [&]() -> absl::StatusOr<std::shared_ptr<const CompletionBound>> {
-              absl::StatusOr<CompletionBound> b =
-                  CompletionBound::Create(estimator->table, options.bdm, steps);
-              if (!b.ok()) return b.status();
-              return std::make_shared<const CompletionBound>(*std::move(b));
-            },
-            [](const CompletionBound& b) { return b.bytes(); });
-    if (!bound.ok()) return bound.status();
+  if (valid.options.mode != SearchMode::kCopsPaper) {
+    absl::StatusOr<std::shared_ptr<const CompletionBound>> bound = CachedBound(
+        state, valid.estimator,
+        static_cast<uint32_t>(valid.automaton.automaton->steps()), budget);
+    if (!bound.ok()) return ToGrpc(bound.status());
     caches.bound = *bound;
   }
   absl::StatusOr<std::unique_ptr<PlanSearch>> search =
-      PlanSearch::Create(out.automaton.automaton, estimator->table,
-                         std::move(options), std::move(caches));
-  if (!search.ok()) return search.status();
-  out.search = *std::move(search);
-  log.Add("table", estimator->table->name());
-  log.Add("states", out.automaton.automaton->num_states());
-  log.Add("horizon", out.automaton.automaton->horizon());
-  return out;
+      PlanSearch::Create(valid.automaton.automaton, valid.estimator.table,
+                         valid.options, std::move(caches));
+  if (!search.ok()) return ToGrpc(search.status());
+  log.Add("table", valid.estimator.table->name());
+  log.Add("states", valid.automaton.automaton->num_states());
+  log.Add("horizon", valid.automaton.automaton->horizon());
+  return StreamSearch(context, **search, valid.interval, valid.automaton,
+                      include_action_names, writer, log, state.metrics, method);
 }
 
 }  // namespace
 
 grpc::Status HandleSolveOptimal(ServerState& state,
+                                grpc::ServerContext* context,
                                 const v1::SolveOptimalRequest& request,
                                 v1::SolveOptimalResponse* response,
                                 RequestLog& log) {
@@ -169,10 +190,30 @@ grpc::Status HandleSolveOptimal(ServerState& state,
   absl::StatusOr<int64_t> start =
       StartState(*automaton, request.has_start_state(), request.start_state());
   if (!start.ok()) return ToGrpc(start.status());
-  absl::StatusOr<std::shared_ptr<const DpSolution>> dp =
-      CachedDp(state, *automaton);
-  if (!dp.ok()) return ToGrpc(dp.status());
   const Automaton& m = *automaton->automaton;
+  const int64_t states = m.num_states();
+  if (absl::Status s = CheckResponseBytes(
+          256 + GridBytes(automaton->grid) +
+              (request.include_values() ? states * 9 : 0) +
+              (request.include_optimal_actions()
+                   ? int64_t{m.steps()} * states * 10
+                   : 0),
+          state.limits, "the response",
+          "the automaton or leave include_values and include_optimal_actions "
+          "unset");
+      !s.ok()) {
+    return ToGrpc(s);
+  }
+  // No search slot (a DP is bounded by --max_automaton_size), but its memory
+  // is reserved like any request's.
+  const int64_t dp_bytes = DpSolution::BytesFor(m.num_states(), m.horizon());
+  absl::StatusOr<std::unique_ptr<Admission>> admission =
+      Admission::Admit(state, context, AutomatonBytes(m) + dp_bytes, dp_bytes,
+                       /*max_nodes=*/0, /*slot=*/false);
+  if (!admission.ok()) return Refused(admission.status());
+  absl::StatusOr<std::shared_ptr<const DpSolution>> dp =
+      CachedDp(state, *automaton, (*admission)->budget());
+  if (!dp.ok()) return ToGrpc(dp.status());
   const StateId s0 = static_cast<StateId>(*start);
   response->set_value((*dp)->Value(0, s0));
   response->set_start_state(static_cast<int32_t>(s0));
@@ -204,54 +245,40 @@ grpc::Status HandleCops(ServerState& state, grpc::ServerContext* context,
                         const v1::CopsRequest& request,
                         grpc::ServerWriter<v1::CopsResponse>* writer,
                         RequestLog& log) {
-  SearchSlots::Lease lease(&state.slots);
-  if (!lease.ok()) return Busy(state);
-  // Before the search is built, so the gauge drops only once its memory is
-  // freed (a reader of the gauge may then trust the process's RSS).
-  ActiveSearch active(state.metrics);
-  SearchMode mode;
-  switch (request.mode()) {
-    case v1::COPS_MODE_UNSPECIFIED:
-    case v1::COPS_MODE_PAPER:
-      mode = SearchMode::kCopsPaper;
-      break;
-    case v1::COPS_MODE_EXACT:
-      mode = SearchMode::kCopsExact;
-      break;
-    default:
-      return Invalid(absl::StrFormat("mode: unknown value %d", request.mode()));
+  if (absl::Status s = CheckEnum(request.mode(), "mode"); !s.ok()) {
+    return ToGrpc(s);
   }
+  const SearchMode mode = request.mode() == v1::COPS_MODE_EXACT
+                              ? SearchMode::kCopsExact
+                              : SearchMode::kCopsPaper;
   log.Add("mode", std::string(SearchModeName(mode)));
-  absl::StatusOr<PreparedSearch> prepared =
-      PrepareSearch(state, context, request.automaton(), request.estimator(),
-                    request.budget(), request.has_start_state(),
-                    request.start_state(), request.has_progress_interval_ms(),
-                    request.progress_interval_ms(), mode, 0.0, log);
-  if (!prepared.ok()) return ToGrpc(prepared.status());
-  return StreamSearch(context, *prepared->search, prepared->budget,
-                      prepared->interval, prepared->automaton, writer, log,
-                      state.metrics, "Cops");
+  absl::StatusOr<ValidSearch> valid = ValidateSearch(
+      state, context,
+      SearchFields{&request.automaton(), &request.estimator(),
+                   &request.budget(), request.has_start_state(),
+                   request.start_state(), request.has_progress_interval_ms(),
+                   request.progress_interval_ms(), mode, 0.0,
+                   request.include_action_names()});
+  if (!valid.ok()) return ToGrpc(valid.status());
+  return RunSearch(state, context, *valid, request.include_action_names(),
+                   writer, log, "Cops");
 }
 
 grpc::Status HandlePlan(ServerState& state, grpc::ServerContext* context,
                         const v1::PlanRequest& request,
                         grpc::ServerWriter<v1::PlanResponse>* writer,
                         RequestLog& log) {
-  SearchSlots::Lease lease(&state.slots);
-  if (!lease.ok()) return Busy(state);
-  // Before the search is built, so the gauge drops only once its memory is
-  // freed (a reader of the gauge may then trust the process's RSS).
-  ActiveSearch active(state.metrics);
-  absl::StatusOr<PreparedSearch> prepared = PrepareSearch(
-      state, context, request.automaton(), request.estimator(),
-      request.budget(), request.has_start_state(), request.start_state(),
-      request.has_progress_interval_ms(), request.progress_interval_ms(),
-      SearchMode::kPsi, request.beta(), log);
-  if (!prepared.ok()) return ToGrpc(prepared.status());
+  absl::StatusOr<ValidSearch> valid = ValidateSearch(
+      state, context,
+      SearchFields{&request.automaton(), &request.estimator(),
+                   &request.budget(), request.has_start_state(),
+                   request.start_state(), request.has_progress_interval_ms(),
+                   request.progress_interval_ms(), SearchMode::kPsi,
+                   request.beta(), request.include_action_names()});
+  if (!valid.ok()) return ToGrpc(valid.status());
   log.Add("beta", absl::StrCat(request.beta()));
-  return StreamSearch(context, *prepared->search, prepared->budget,
-                      prepared->interval, prepared->automaton, writer, log,
-                      state.metrics, "Plan");
+  return RunSearch(state, context, *valid, request.include_action_names(),
+                   writer, log, "Plan");
 }
 
 }  // namespace kplan::server

@@ -27,6 +27,7 @@ class ActiveSearch {
 };
 
 grpc::Status HandleSolveOptimal(ServerState& state,
+                                grpc::ServerContext* context,
                                 const v1::SolveOptimalRequest& request,
                                 v1::SolveOptimalResponse* response,
                                 RequestLog& log);

@@ -1,4 +1,11 @@
 // Scap: stage-wise complexity-aware dynamic programming (hard and soft).
+//
+// Every fixed property of the request (enums, sizes, stage classes, limits,
+// betas, the response's size) is checked before admission; the admissible
+// sets, the stage classes and the solver then run under the request's
+// WorkBudget, which stops them at the deadline, on cancellation and at the
+// memory budget.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -6,11 +13,16 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/time/clock.h"
+#include "core/planning/objective_bounds.h"
 #include "core/planning/scap.h"
+#include "server/admission.h"
 #include "server/automaton_mapping.h"
+#include "server/cached_values.h"
+#include "server/enum_check.h"
 #include "server/estimator_mapping.h"
 #include "server/planner_service.h"
 #include "server/planning_handlers.h"
+#include "server/request_sizes.h"
 #include "server/search_mapping.h"
 
 namespace kplan::server {
@@ -18,10 +30,6 @@ namespace {
 
 constexpr int kDefaultStageLength = 12;
 constexpr double kDefaultMargin = 2.0;
-
-grpc::Status Invalid(const std::string& message) {
-  return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, message);
-}
 
 // One value for every stage or one per stage.
 absl::StatusOr<std::vector<double>> PerStage(
@@ -46,53 +54,152 @@ absl::StatusOr<std::vector<double>> PerStage(
   return out;
 }
 
-std::string ClassesKey(const BdmEstimator& e, int actions, int length) {
-  const BdmConfig& c = e.config();
-  return absl::StrCat(e.table().name(), "|", PartitionName(c.partition), "|",
-                      c.block, "|", c.min_length, "|", c.shift, "|", actions,
-                      "|", length);
-}
+// The request, checked.
+struct ValidScap {
+  ResolvedAutomaton automaton;
+  ResolvedEstimator estimator;
+  int stage_length = 0;
+  std::vector<int> lengths;
+  std::vector<int32_t> starts;
+  SearchBudget budget;
+  bool hard = false;
+  std::vector<double> limits;  // hard
+  AdmissibleMethod method;     // hard
+  std::vector<double> betas;   // soft
+};
 
-absl::StatusOr<std::shared_ptr<const StageClasses>> Classes(
-    ServerState& state, const BdmEstimator& estimator, int actions,
-    int length) {
-  return state.classes_cache.GetOrCompute(
-      ClassesKey(estimator, actions, length),
-      [&]() -> absl::StatusOr<std::shared_ptr<const StageClasses>> {
-        absl::StatusOr<StageClasses> c =
-            StageClasses::Create(estimator, actions, length);
-        if (!c.ok()) return c.status();
-        return std::make_shared<const StageClasses>(*std::move(c));
-      },
-      [](const StageClasses& c) { return c.bytes(); });
-}
+absl::StatusOr<ValidScap> Validate(const ServerState& state,
+                                   const v1::ScapRequest& request) {
+  ValidScap out;
+  if (request.constraint_case() == v1::ScapRequest::CONSTRAINT_NOT_SET) {
+    return absl::InvalidArgumentError(
+        "constraint must be set: give hard or soft");
+  }
+  out.hard = request.constraint_case() == v1::ScapRequest::kHard;
+  if (out.hard) {
+    if (absl::Status s = CheckEnum(request.hard().method(), "hard.method");
+        !s.ok()) {
+      return s;
+    }
+  }
+  absl::StatusOr<ResolvedAutomaton> automaton =
+      ResolveAutomaton(request.automaton(), state.limits);
+  if (!automaton.ok()) return automaton.status();
+  out.automaton = *std::move(automaton);
+  const Automaton& m = *out.automaton.automaton;
+  if (request.estimator().kind() == v1::ESTIMATOR_KIND_LZ76) {
+    return absl::InvalidArgumentError(
+        "estimator.kind: Scap needs BDM, got LZ76");
+  }
+  absl::StatusOr<ResolvedEstimator> estimator =
+      ResolveEstimator(request.estimator(), *state.tables);
+  if (!estimator.ok()) return estimator.status();
+  out.estimator = *std::move(estimator);
+  if (out.estimator.table->alphabet() < m.num_actions()) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "estimator.table %s has alphabet %d, fewer symbols than the "
+        "automaton's %d actions",
+        out.estimator.table->name(), out.estimator.table->alphabet(),
+        m.num_actions()));
+  }
+  out.stage_length =
+      request.has_stage_length() ? request.stage_length() : kDefaultStageLength;
+  if (absl::Status s = ScapSolver::CheckShape(m, out.stage_length); !s.ok()) {
+    return s;
+  }
+  out.lengths = StageLengths(m.steps(), out.stage_length);
+  const int stages = static_cast<int>(out.lengths.size());
+  absl::StatusOr<SearchBudget> budget =
+      ToCoreBudget(request.budget(), state.limits, /*default_results=*/1);
+  if (!budget.ok()) return budget.status();
+  out.budget = *budget;
 
-absl::StatusOr<std::shared_ptr<const AdmissibleSet>> Admissible(
-    ServerState& state, const ResolvedEstimator& estimator, int actions,
-    int length, double limit, const v1::ScapHard& hard) {
-  const bool search = hard.method() == v1::ADMISSIBLE_METHOD_SEARCH;
-  const double margin = hard.has_margin() ? hard.margin() : kDefaultMargin;
-  const std::string key =
-      absl::StrCat(ClassesKey(*estimator.bdm, actions, length), "|", limit,
-                   search ? absl::StrCat("|search|", margin) : "");
-  return state.admissible_cache.GetOrCompute(
-      key,
-      [&]() -> absl::StatusOr<std::shared_ptr<const AdmissibleSet>> {
-        absl::StatusOr<AdmissibleSet> set;
-        if (search) {
-          set = AdmissibleSet::Search(
-              estimator.table, estimator.bdm->config(), actions, length, limit,
-              AdmissibleSearch::kMargin, margin, state.limits.max_nodes);
-        } else {
-          absl::StatusOr<std::shared_ptr<const StageClasses>> classes =
-              Classes(state, *estimator.bdm, actions, length);
-          if (!classes.ok()) return classes.status();
-          set = AdmissibleSet::FromClasses(**classes, limit);
+  out.starts.assign(request.start_states().begin(),
+                    request.start_states().end());
+  if (out.starts.empty()) {
+    out.starts.push_back(static_cast<int32_t>(m.start_state()));
+  }
+  for (size_t i = 0; i < out.starts.size(); ++i) {
+    if (absl::Status s = m.CheckStart(
+            out.starts[i], absl::StrFormat("start_states[%d]", i).c_str());
+        !s.ok()) {
+      return s;
+    }
+  }
+
+  if (out.hard) {
+    const v1::ScapHard& hard = request.hard();
+    absl::StatusOr<std::vector<double>> limits =
+        PerStage(hard.limits(), stages, "hard.limits", true);
+    if (!limits.ok()) return limits.status();
+    out.limits = *std::move(limits);
+    if (hard.has_margin() &&
+        !(hard.margin() >= 0 && std::isfinite(hard.margin()))) {
+      return absl::InvalidArgumentError(absl::StrFormat(
+          "hard.margin must be finite and >= 0, got %g", hard.margin()));
+    }
+    out.method.search = hard.method() == v1::ADMISSIBLE_METHOD_SEARCH;
+    out.method.margin = hard.has_margin() ? hard.margin() : kDefaultMargin;
+    if (!out.method.search) {
+      // The classes of every stage length, counted without enumerating.
+      for (int len : out.lengths) {
+        const int64_t count = StageClasses::Count(m.num_actions(), len);
+        const int64_t bytes = count * StageClasses::kPeakBytesPerClass;
+        if (count > StageClasses::kDefaultMaxClasses ||
+            bytes > out.budget.max_memory_bytes) {
+          return absl::InvalidArgumentError(absl::StrFormat(
+              "stage_length %d with %d actions has %d stage classes (about "
+              "%d bytes to sort), more than this server handles (%d classes, "
+              "budget.max_memory_bytes = %d); use a shorter stage_length or "
+              "hard.method ADMISSIBLE_METHOD_SEARCH",
+              len, m.num_actions(), count, bytes,
+              StageClasses::kDefaultMaxClasses, out.budget.max_memory_bytes));
         }
-        if (!set.ok()) return set.status();
-        return std::make_shared<const AdmissibleSet>(*std::move(set));
-      },
-      [](const AdmissibleSet& s) { return s.bytes(); });
+      }
+    }
+  } else {
+    absl::StatusOr<std::vector<double>> betas =
+        PerStage(request.soft().betas(), stages, "soft.betas", false);
+    if (!betas.ok()) return betas.status();
+    out.betas = *std::move(betas);
+    for (int k = 0; k < stages; ++k) {
+      if (absl::Status s = CheckBeta(
+              out.betas[k],
+              MaxComplexityBits(*out.estimator.table,
+                                out.estimator.bdm->config(), out.lengths[k]),
+              m.reward_bound(), absl::StrFormat("soft.betas[%d]", k));
+          !s.ok()) {
+        return s;
+      }
+    }
+  }
+
+  const bool grid = out.automaton.grid.has_value();
+  const int64_t result_bytes =
+      512 + GridBytes(out.automaton.grid) + ActionNamesBytes(m) +
+      int64_t{stages} * 20 +
+      (request.include_values() ? int64_t{m.num_states()} * 9 : 0) +
+      static_cast<int64_t>(out.starts.size()) *
+          (RunBytes(m, grid, request.include_action_names()) +
+           int64_t{stages} * 9);
+  if (absl::Status s = CheckResponseBytes(
+          result_bytes, state.limits, "the ScapResult",
+          "start_states, the horizon, or leave include_values and "
+          "include_action_names unset");
+      !s.ok()) {
+    return s;
+  }
+  return out;
+}
+
+grpc::Status Failed(const absl::Status& status, const std::string& field) {
+  // A stop of the request's own budget is reported as such; other errors
+  // name the field whose work failed.
+  if (absl::IsDeadlineExceeded(status) || absl::IsCancelled(status)) {
+    return ToGrpc(status);
+  }
+  return grpc::Status(static_cast<grpc::StatusCode>(status.code()),
+                      absl::StrCat(field, ": ", status.message()));
 }
 
 }  // namespace
@@ -101,51 +208,17 @@ grpc::Status HandleScap(ServerState& state, grpc::ServerContext* context,
                         const v1::ScapRequest& request,
                         grpc::ServerWriter<v1::ScapResponse>* writer,
                         RequestLog& log) {
-  SearchSlots::Lease lease(&state.slots);
-  if (!lease.ok()) {
-    return grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
-                        absl::StrFormat("%d searches are running, this "
-                                        "server's limit "
-                                        "(--max_concurrent_searches)",
-                                        state.slots.capacity()));
-  }
-  ActiveSearch active(state.metrics);
   const absl::Time start_time = absl::Now();
-  absl::StatusOr<ResolvedAutomaton> automaton =
-      ResolveAutomaton(request.automaton(), state.limits);
-  if (!automaton.ok()) return ToGrpc(automaton.status());
-  const Automaton& m = *automaton->automaton;
-  if (request.estimator().kind() == v1::ESTIMATOR_KIND_LZ76) {
-    return Invalid("estimator.kind: Scap needs BDM, got LZ76");
-  }
-  absl::StatusOr<ResolvedEstimator> estimator =
-      ResolveEstimator(request.estimator(), *state.tables);
-  if (!estimator.ok()) return ToGrpc(estimator.status());
-  if (estimator->table->alphabet() < m.num_actions()) {
-    return Invalid(absl::StrFormat(
-        "estimator.table %s has alphabet %d, fewer symbols than the "
-        "automaton's %d actions",
-        estimator->table->name(), estimator->table->alphabet(),
-        m.num_actions()));
-  }
-  const int l =
-      request.has_stage_length() ? request.stage_length() : kDefaultStageLength;
-  if (l < 1 || l > StageClasses::kMaxLength) {
-    return Invalid(absl::StrFormat("stage_length must be in 1..%d, got %d",
-                                   StageClasses::kMaxLength, l));
-  }
-  const std::vector<int> lengths = StageLengths(m.steps(), l);
-  const int stages = static_cast<int>(lengths.size());
-  std::vector<int32_t> starts(request.start_states().begin(),
-                              request.start_states().end());
-  if (starts.empty()) starts.push_back(static_cast<int32_t>(m.start_state()));
-  for (size_t i = 0; i < starts.size(); ++i) {
-    if (absl::Status s = m.CheckStart(
-            starts[i], absl::StrFormat("start_states[%d]", i).c_str());
-        !s.ok()) {
-      return ToGrpc(s);
-    }
-  }
+  absl::StatusOr<ValidScap> valid = Validate(state, request);
+  if (!valid.ok()) return ToGrpc(valid.status());
+  const Automaton& m = *valid->automaton.automaton;
+  const int stages = static_cast<int>(valid->lengths.size());
+  absl::StatusOr<std::unique_ptr<Admission>> admission = Admission::Admit(
+      state, context, valid->budget.max_memory_bytes + AutomatonBytes(m),
+      valid->budget.max_memory_bytes, valid->budget.max_nodes);
+  if (!admission.ok()) return ToGrpc(admission.status());
+  ActiveSearch active(state.metrics);
+  WorkBudget& budget = (*admission)->budget();
 
   auto progress = [&](int k, int64_t admissible) {
     v1::ScapResponse event;
@@ -154,71 +227,53 @@ grpc::Status HandleScap(ServerState& state, grpc::ServerContext* context,
     p->set_stages(stages);
     p->set_admissible_sequences(admissible);
     p->set_elapsed_seconds(absl::ToDoubleSeconds(absl::Now() - start_time));
-    writer->Write(event);
+    if (!writer->Write(event)) budget.Cancel();
   };
   v1::ScapResponse final_event;
   v1::ScapResult* result = final_event.mutable_result();
   absl::StatusOr<ScapSolution> solution;
-  switch (request.constraint_case()) {
-    case v1::ScapRequest::kHard: {
-      absl::StatusOr<std::vector<double>> limits =
-          PerStage(request.hard().limits(), stages, "hard.limits", true);
-      if (!limits.ok()) return ToGrpc(limits.status());
-      if (request.hard().has_margin() && !(request.hard().margin() >= 0)) {
-        return Invalid(absl::StrFormat("hard.margin must be >= 0, got %g",
-                                       request.hard().margin()));
+  if (valid->hard) {
+    std::vector<std::shared_ptr<const AdmissibleSet>> sets(stages);
+    for (int k = stages - 1; k >= 0; --k) {
+      absl::StatusOr<std::shared_ptr<const AdmissibleSet>> set =
+          CachedAdmissible(state, valid->estimator, m.num_actions(),
+                           valid->lengths[k], valid->limits[k], valid->method,
+                           budget);
+      if (!set.ok()) {
+        return Failed(set.status(), absl::StrFormat("hard.limits[%d]", k));
       }
-      std::vector<std::shared_ptr<const AdmissibleSet>> sets;
-      std::vector<const AdmissibleSet*> views;
-      for (int k = stages - 1; k >= 0; --k) {
-        if (context->IsCancelled()) {
-          return grpc::Status(grpc::StatusCode::CANCELLED, "cancelled");
-        }
-        absl::StatusOr<std::shared_ptr<const AdmissibleSet>> set =
-            Admissible(state, *estimator, m.num_actions(), lengths[k],
-                       (*limits)[k], request.hard());
-        if (!set.ok()) {
-          return grpc::Status(
-              static_cast<grpc::StatusCode>(set.status().code()),
-              absl::StrFormat("hard.limits[%d]: %s", k,
-                              set.status().message()));
-        }
-        progress(k, static_cast<int64_t>((*set)->size()));
-        sets.push_back(*set);
-      }
-      std::reverse(sets.begin(), sets.end());
-      for (const auto& s : sets) {
-        views.push_back(s.get());
-        result->add_admissible_sequences(static_cast<int64_t>(s->size()));
-      }
-      solution = ScapSolver::SolveHard(m, l, views);
-      log.Add("constraint", "hard");
-      break;
+      progress(k, static_cast<int64_t>((*set)->size()));
+      sets[k] = *std::move(set);
     }
-    case v1::ScapRequest::kSoft: {
-      absl::StatusOr<std::vector<double>> betas =
-          PerStage(request.soft().betas(), stages, "soft.betas", false);
-      if (!betas.ok()) return ToGrpc(betas.status());
-      solution = ScapSolver::SolveSoft(m, l, estimator->table,
-                                       estimator->bdm->config(), *betas);
-      log.Add("constraint", "soft");
-      break;
+    std::vector<const AdmissibleSet*> views;
+    for (const auto& s : sets) {
+      views.push_back(s.get());
+      result->add_admissible_sequences(static_cast<int64_t>(s->size()));
     }
-    case v1::ScapRequest::CONSTRAINT_NOT_SET:
-      return Invalid("constraint must be set: give hard or soft");
+    solution = ScapSolver::SolveHard(m, valid->stage_length, views,
+                                     /*threads=*/1, &budget);
+    log.Add("constraint", "hard");
+  } else {
+    solution = ScapSolver::SolveSoft(
+        m, valid->stage_length, valid->estimator.table,
+        valid->estimator.bdm->config(), valid->betas, /*threads=*/1, &budget);
+    log.Add("constraint", "soft");
   }
-  if (!solution.ok()) return ToGrpc(solution.status());
-  for (int len : lengths) result->add_stage_lengths(len);
+  if (!solution.ok()) return Failed(solution.status(), "solving");
+  for (int len : valid->lengths) result->add_stage_lengths(len);
   if (request.include_values()) {
     for (int s = 0; s < m.num_states(); ++s) {
       result->add_values(solution->Value(0, s));
     }
   }
-  for (int32_t start : starts) {
+  for (const std::string& name : m.action_names()) {
+    result->add_action_names(name);
+  }
+  for (int32_t start : valid->starts) {
     v1::ScapPlan* plan = result->add_plans();
     plan->set_start_state(start);
-    absl::StatusOr<ScapPlan> extracted =
-        solution->Extract(m, *estimator->bdm, static_cast<StateId>(start));
+    absl::StatusOr<ScapPlan> extracted = solution->Extract(
+        m, *valid->estimator.bdm, static_cast<StateId>(start));
     if (!extracted.ok()) {
       if (absl::IsFailedPrecondition(extracted.status())) continue;
       return ToGrpc(extracted.status());
@@ -227,20 +282,23 @@ grpc::Status HandleScap(ServerState& state, grpc::ServerContext* context,
     std::string digits;
     for (int a : extracted->actions) {
       plan->add_actions(a);
-      plan->add_action_names(m.action_names()[a]);
+      if (request.include_action_names()) {
+        plan->add_action_names(m.action_names()[a]);
+      }
       digits.push_back(static_cast<char>('0' + a));
     }
     if (m.num_actions() <= kMaxAlphabet) plan->set_digits(digits);
     for (StateId s : extracted->states) plan->add_states(s);
-    if (automaton->grid.has_value()) {
-      AppendCells(*automaton->grid, extracted->states, plan->mutable_cells());
+    if (valid->automaton.grid.has_value()) {
+      AppendCells(*valid->automaton.grid, extracted->states,
+                  plan->mutable_cells());
     }
     plan->set_reward(extracted->reward);
     for (double c : extracted->stage_complexity) plan->add_stage_complexity(c);
     plan->set_objective(extracted->objective);
   }
-  if (automaton->grid.has_value()) {
-    *result->mutable_grid() = ToProto(*automaton->grid);
+  if (valid->automaton.grid.has_value()) {
+    *result->mutable_grid() = ToProto(*valid->automaton.grid);
   }
   result->set_elapsed_seconds(absl::ToDoubleSeconds(absl::Now() - start_time));
   writer->Write(final_event);

@@ -16,6 +16,10 @@ class SearchSlots {
   class Lease {
    public:
     explicit Lease(SearchSlots* slots) : slots_(slots) {
+      if (slots_ == nullptr) {
+        ok_ = true;
+        return;
+      }
       int used = slots_->used_.load(std::memory_order_relaxed);
       while (used < slots_->capacity_) {
         if (slots_->used_.compare_exchange_weak(used, used + 1)) {
@@ -25,7 +29,7 @@ class SearchSlots {
       }
     }
     ~Lease() {
-      if (ok_) slots_->used_.fetch_sub(1);
+      if (ok_ && slots_ != nullptr) slots_->used_.fetch_sub(1);
     }
     Lease(const Lease&) = delete;
     Lease& operator=(const Lease&) = delete;

@@ -20,6 +20,7 @@
 #include "server/pool_releaser.h"
 #include "server/search_slots.h"
 #include "server/server_limits.h"
+#include "server/server_memory.h"
 #include "server/shared_cache.h"
 
 namespace kplan::server {
@@ -49,6 +50,7 @@ struct ServerState {
         bound_cache(caches.complexity_bytes / 4,
                     Hook(metrics, "completion_bounds")),
         slots(limits.max_concurrent_searches),
+        memory(RequestMemory(limits, caches)),
         chunk_pool(std::make_shared<ChunkPool>(caches.arena_pool_bytes)),
         pool_releaser(chunk_pool, caches.arena_pool_release) {
     metrics->SetArenaPoolSource([pool = chunk_pool] {
@@ -68,9 +70,20 @@ struct ServerState {
   // Keyed by table, BDM config and final length.
   SharedCache<CompletionBound> bound_cache;
   SearchSlots slots;
+  // What running requests may reserve in all.
+  ServerMemory memory;
   // Shared by every search's node arena.
   std::shared_ptr<ChunkPool> chunk_pool;
   PoolReleaser pool_releaser;
+
+  // --max_server_memory_bytes less the caches' and the pool's budgets (may
+  // be <= 0: main refuses to start then).
+  static int64_t RequestMemory(const ServerLimits& limits,
+                               const CacheSizes& caches) {
+    return limits.max_server_memory_bytes -
+           static_cast<int64_t>(caches.dp_bytes + caches.complexity_bytes +
+                                caches.arena_pool_bytes);
+  }
 
  private:
   static std::function<void(bool)> Hook(Metrics* metrics, const char* name) {

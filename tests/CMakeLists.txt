@@ -50,6 +50,7 @@ add_library(kplan_test_support INTERFACE)
 target_include_directories(kplan_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_subdirectory(memory)
+add_subdirectory(budget)
 add_subdirectory(util)
 foreach(module ${KPLAN_MODULES})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)

@@ -3,6 +3,7 @@ target_sources(kplan_core PRIVATE
   brute_force.cc
   completion_bound.cc
   dynamic_programming.cc
+  objective_bounds.cc
   plan_search.cc
   scap.cc
   search_types.cc

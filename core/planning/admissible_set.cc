@@ -6,14 +6,21 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/str_format.h"
+#include "core/budget/budgeted_sort.h"
 #include "core/complexity/incremental_bdm.h"
 #include "core/planning/completion_bound.h"
 
 namespace kplan {
 
-void AdmissibleSet::Finish() {
-  std::sort(codes_.begin(), codes_.end());
+absl::Status AdmissibleSet::Finish(WorkBudget* budget) {
+  if (absl::Status s = SortWithBudget(codes_, budget); !s.ok()) return s;
   codes_.erase(std::unique(codes_.begin(), codes_.end()), codes_.end());
+  if (absl::Status s = ChargeBudget(budget, static_cast<int64_t>(codes_.size()),
+                                    "admissible set lcp");
+      !s.ok()) {
+    return s;
+  }
+  BudgetTicker ticker(budget);
   lcp_.assign(codes_.size(), 0);
   for (size_t i = 1; i < codes_.size(); ++i) {
     int d = 0;
@@ -22,12 +29,17 @@ void AdmissibleSet::Finish() {
       ++d;
     }
     lcp_[i] = static_cast<uint8_t>(d);
+    if (!ticker.Tick()) return ticker.status();
   }
   total_ = 1;
   for (int i = 0; i < length_; ++i) total_ *= num_actions_;
   trie_.clear();
-  if (codes_.empty()) return;
+  if (codes_.empty()) return absl::OkStatus();
   const int m = num_actions_;
+  // The trie grows a node (m slots) at a time; charge ahead in steps.
+  constexpr size_t kChargeNodes = size_t{1} << 14;
+  const int64_t step_bytes = static_cast<int64_t>(kChargeNodes * m * 4);
+  size_t charged_nodes = 0;
   trie_.assign(m, 0);
   uint32_t path[StageClasses::kMaxLength + 1];  // node at each depth
   path[0] = 0;
@@ -39,16 +51,28 @@ void AdmissibleSet::Finish() {
         trie_[slot] = kLeaf;
       } else {
         const uint32_t node = static_cast<uint32_t>(trie_.size() / m);
+        if (node >= charged_nodes) {
+          if (absl::Status s = ChargeBudget(budget, step_bytes,
+                                            "admissible "
+                                            "set trie");
+              !s.ok()) {
+            return s;
+          }
+          charged_nodes += kChargeNodes;
+        }
         trie_[slot] = node;
         trie_.resize(trie_.size() + m, 0);
         path[d + 1] = node;
       }
     }
+    if (!ticker.Tick()) return ticker.status();
   }
+  return absl::OkStatus();
 }
 
 absl::StatusOr<AdmissibleSet> AdmissibleSet::FromClasses(
-    const StageClasses& classes, double limit, int64_t max_sequences) {
+    const StageClasses& classes, double limit, int64_t max_sequences,
+    WorkBudget* budget) {
   AdmissibleSet set;
   set.length_ = classes.length();
   set.num_actions_ = classes.num_actions();
@@ -64,13 +88,23 @@ absl::StatusOr<AdmissibleSet> AdmissibleSet::FromClasses(
         "= %d",
         limit, count, set.length_, max_sequences));
   }
+  // The codes, and the sort's buffer of the same size.
+  if (absl::Status s = ChargeBudget(
+          budget, static_cast<int64_t>(count * sizeof(SequenceCode)),
+          "admissible set codes");
+      !s.ok()) {
+    return s;
+  }
   set.codes_.reserve(count);
   const size_t n = classes.ClassesAtMost(limit);
   for (size_t i = 0; i < n; ++i) {
     classes.ForEachLabeling(
         i, [&](SequenceCode code) { set.codes_.push_back(code); });
+    // A class has at most m! / (m - d)! labelings (15! for 15 actions would
+    // be too many, but then count would exceed max_sequences).
+    if (absl::Status s = CheckBudget(budget); !s.ok()) return s;
   }
-  set.Finish();
+  if (absl::Status s = set.Finish(budget); !s.ok()) return s;
   return set;
 }
 
@@ -80,7 +114,8 @@ AdmissibleSet AdmissibleSet::FromCodes(int num_actions, int length,
   set.length_ = length;
   set.num_actions_ = num_actions;
   set.codes_ = std::move(codes);
-  set.Finish();
+  // No budget: always completes.
+  set.Finish(nullptr).IgnoreError();
   if (set.codes_.size() == set.total_) {
     set.all_ = true;
     set.codes_.clear();
@@ -93,7 +128,7 @@ AdmissibleSet AdmissibleSet::FromCodes(int num_actions, int length,
 absl::StatusOr<AdmissibleSet> AdmissibleSet::Search(
     std::shared_ptr<const CtmTable> table, BdmConfig config, int num_actions,
     int length, double limit, AdmissibleSearch order, double margin,
-    int64_t max_nodes) {
+    int64_t max_nodes, WorkBudget* budget) {
   if (table == nullptr) return absl::InvalidArgumentError("table is missing");
   if (length < 1 || length > StageClasses::kMaxLength) {
     return absl::InvalidArgumentError(
@@ -134,6 +169,16 @@ absl::StatusOr<AdmissibleSet> AdmissibleSet::Search(
   const double stop =
       order == AdmissibleSearch::kBound ? limit : limit + margin;
   open.push(Entry{0.0, 0, bdm->Empty()});
+  // Charged ahead in steps as the open list (a vector that doubles), the
+  // codes and the BDM chain grow.
+  constexpr int64_t kStep = int64_t{1} << 22;
+  int64_t charged = 0;
+  auto in_use = [&] {
+    return static_cast<int64_t>(2 * open.size() * sizeof(Entry) +
+                                2 * set.codes_.size() * sizeof(SequenceCode) +
+                                bdm->chain_bytes());
+  };
+  BudgetTicker ticker(budget, 1024);
   while (!open.empty()) {
     const Entry e = open.top();
     if (e.cost > stop) break;
@@ -141,6 +186,15 @@ absl::StatusOr<AdmissibleSet> AdmissibleSet::Search(
     if (max_nodes > 0 && set.nodes_expanded_ >= max_nodes) {
       return absl::ResourceExhaustedError(absl::StrFormat(
           "admissible-set search exceeded max_nodes = %d", max_nodes));
+    }
+    if (!ticker.Tick()) return ticker.status();
+    if (const int64_t need = in_use(); need > charged) {
+      if (absl::Status s = ChargeBudget(budget, need - charged + kStep,
+                                        "admissible-set search");
+          !s.ok()) {
+        return s;
+      }
+      charged = need + kStep;
     }
     ++set.nodes_expanded_;
     if (static_cast<int>(e.prefix.length) == length) {
@@ -159,7 +213,12 @@ absl::StatusOr<AdmissibleSet> AdmissibleSet::Search(
       open.push(child);
     }
   }
-  set.Finish();
+  {
+    // The open list is no longer needed: free it before the trie is built.
+    decltype(open) empty(greater);
+    std::swap(open, empty);
+  }
+  if (absl::Status s = set.Finish(budget); !s.ok()) return s;
   if (set.codes_.size() == set.total_) {
     set.all_ = true;
     set.codes_.clear();

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "core/budget/work_budget.h"
 #include "core/complexity/bdm.h"
 #include "core/complexity/ctm_table.h"
 #include "core/planning/stage_classes.h"
@@ -36,19 +37,24 @@ enum class AdmissibleSearch {
 
 class AdmissibleSet {
  public:
+  static constexpr int64_t kDefaultMaxSequences = int64_t{1} << 25;
+
   // RESOURCE_EXHAUSTED if more than max_sequences sequences (and not all of
-  // A^l) are admitted.
+  // A^l) are admitted (known before any work). `budget` (may be null) is
+  // polled and charged the set's memory; its stop status is returned.
   static absl::StatusOr<AdmissibleSet> FromClasses(
       const StageClasses& classes, double limit,
-      int64_t max_sequences = int64_t{1} << 25);
+      int64_t max_sequences = kDefaultMaxSequences,
+      WorkBudget* budget = nullptr);
 
   // Uniform-cost search over A^length. INVALID_ARGUMENT for a bad config,
   // length, action count or negative margin; RESOURCE_EXHAUSTED after
-  // max_nodes expansions (0 = no limit).
+  // max_nodes expansions (0 = no limit). `budget` as for FromClasses (its
+  // open list and codes are charged as they grow).
   static absl::StatusOr<AdmissibleSet> Search(
       std::shared_ptr<const CtmTable> table, BdmConfig config, int num_actions,
       int length, double limit, AdmissibleSearch order, double margin = 0,
-      int64_t max_nodes = 0);
+      int64_t max_nodes = 0, WorkBudget* budget = nullptr);
 
   // Explicit codes (deduplicated and sorted here). REQUIRES: each code has
   // `length` symbols < num_actions.
@@ -79,7 +85,8 @@ class AdmissibleSet {
 
  private:
   AdmissibleSet() = default;
-  void Finish();  // sort, dedupe, lcp
+  // Sorts, dedupes, builds lcp and trie; polls and charges `budget`.
+  absl::Status Finish(WorkBudget* budget);
 
   int length_ = 0;
   int num_actions_ = 0;

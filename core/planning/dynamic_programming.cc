@@ -10,10 +10,17 @@
 namespace kplan {
 
 absl::StatusOr<DpSolution> DpSolution::Solve(const Automaton& automaton,
-                                             DpOptions options) {
+                                             DpOptions options,
+                                             WorkBudget* budget) {
   if (!(options.tolerance >= 0 && options.tolerance < 1)) {
     return absl::InvalidArgumentError(absl::StrFormat(
         "tolerance must be in [0, 1), got %g", options.tolerance));
+  }
+  if (absl::Status s = ChargeBudget(
+          budget, BytesFor(automaton.num_states(), automaton.horizon()),
+          "dynamic programming");
+      !s.ok()) {
+    return s;
   }
   DpSolution dp;
   dp.horizon_ = automaton.horizon();
@@ -24,6 +31,8 @@ absl::StatusOr<DpSolution> DpSolution::Solve(const Automaton& automaton,
   const int m = dp.num_actions_;
   dp.values_.assign((static_cast<size_t>(dp.horizon_) + 2) * n, 0.0);
   dp.masks_.assign((static_cast<size_t>(dp.horizon_) + 1) * n, 0);
+  // A layer is |S| * |A| steps; poll about every 2^16.
+  const size_t poll_states = std::max<size_t>(1, (size_t{1} << 16) / m);
   for (int t = dp.horizon_; t >= 0; --t) {
     const StateId* next = automaton.NextRow(t);
     const double* reward = automaton.RewardRow(t);
@@ -31,6 +40,9 @@ absl::StatusOr<DpSolution> DpSolution::Solve(const Automaton& automaton,
     double* v = &dp.values_[t * n];
     uint64_t* mask = &dp.masks_[t * n];
     for (size_t s = 0; s < n; ++s) {
+      if (s % poll_states == 0) {
+        if (absl::Status st = CheckBudget(budget); !st.ok()) return st;
+      }
       const size_t row = s * m;
       double best = -std::numeric_limits<double>::infinity();
       for (int a = 0; a < m; ++a) {

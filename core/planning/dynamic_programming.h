@@ -20,6 +20,7 @@
 
 #include "absl/status/statusor.h"
 #include "core/automaton/automaton.h"
+#include "core/budget/work_budget.h"
 
 namespace kplan {
 
@@ -29,9 +30,18 @@ struct DpOptions {
 
 class DpSolution {
  public:
-  // INVALID_ARGUMENT if options.tolerance is outside [0, 1).
+  // Bytes Solve() allocates for an automaton of this shape.
+  static int64_t BytesFor(int num_states, int horizon) {
+    return (int64_t{horizon} + 2) * num_states * 8 +
+           (int64_t{horizon} + 1) * num_states * 8;
+  }
+
+  // INVALID_ARGUMENT if options.tolerance is outside [0, 1). `budget` (may
+  // be null) is charged BytesFor() first and polled as layers are solved;
+  // its stop status is returned.
   static absl::StatusOr<DpSolution> Solve(const Automaton& automaton,
-                                          DpOptions options = {});
+                                          DpOptions options = {},
+                                          WorkBudget* budget = nullptr);
 
   int horizon() const { return horizon_; }
   int num_states() const { return num_states_; }

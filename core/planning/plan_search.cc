@@ -7,6 +7,7 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/str_format.h"
+#include "core/planning/objective_bounds.h"
 
 namespace kplan {
 namespace {
@@ -61,10 +62,14 @@ absl::StatusOr<std::unique_ptr<PlanSearch>> PlanSearch::Create(
     return s;
   }
   if (absl::Status s = CheckBudget(options.budget); !s.ok()) return s;
-  if (options.mode == SearchMode::kPsi &&
-      !(std::isfinite(options.beta) && options.beta >= 0)) {
-    return absl::InvalidArgumentError(
-        absl::StrFormat("beta must be finite and >= 0, got %g", options.beta));
+  if (options.mode == SearchMode::kPsi) {
+    if (absl::Status s = CheckBeta(
+            options.beta,
+            MaxComplexityBits(*table, options.bdm, automaton->steps()),
+            automaton->reward_bound(), "beta");
+        !s.ok()) {
+      return s;
+    }
   }
   const int64_t start =
       options.start_state < 0 ? automaton->start_state() : options.start_state;

@@ -11,6 +11,7 @@
 #include "core/complexity/incremental_bdm.h"
 #include "core/complexity/symbols.h"
 #include "core/planning/completion_bound.h"
+#include "core/planning/objective_bounds.h"
 
 namespace kplan {
 namespace {
@@ -64,9 +65,11 @@ struct StageBounds {
   std::vector<uint8_t> order;
 };
 
-void SolveUnconstrained(const StageRows& rows, int num_states,
-                        const double* v_next, double* value,
-                        SequenceCode* choice, StageBounds* bounds = nullptr) {
+absl::Status SolveUnconstrained(const StageRows& rows, int num_states,
+                                const double* v_next, double* value,
+                                SequenceCode* choice, WorkBudget* budget,
+                                StageBounds* bounds = nullptr) {
+  BudgetTicker ticker(budget, 1024);
   const int m = rows.m;
   const int l = rows.length;
   const size_t n = static_cast<size_t>(num_states);
@@ -79,6 +82,7 @@ void SolveUnconstrained(const StageRows& rows, int num_states,
   for (int d = l - 1; d >= 0; --d) {
     const double* below = &upper[(d + 1) * n];
     for (size_t s = 0; s < n; ++s) {
+      if (!ticker.Tick()) return ticker.status();
       double best = kNegInf;
       for (int a = 0; a < m; ++a) {
         const size_t i = s * m + a;
@@ -95,6 +99,7 @@ void SolveUnconstrained(const StageRows& rows, int num_states,
     }
   }
   for (size_t s = 0; s < n; ++s) {
+    if (!ticker.Tick()) return ticker.status();
     value[s] = upper[s];
     SequenceCode code = 0;
     StateId x = static_cast<StateId>(s);
@@ -115,6 +120,7 @@ void SolveUnconstrained(const StageRows& rows, int num_states,
     }
     choice[s] = code;
   }
+  return absl::OkStatus();
 }
 
 // Branch and bound over the trie of an admissible set from one state: a
@@ -123,25 +129,33 @@ void SolveUnconstrained(const StageRows& rows, int num_states,
 class TrieScan {
  public:
   TrieScan(const StageRows& rows, const AdmissibleSet& set,
-           const StageBounds& bounds, size_t num_states)
-      : rows_(rows),
+           const StageBounds& bounds, size_t num_states, BudgetTicker* ticker)
+      : ticker_(ticker),
+        rows_(rows),
         trie_(set.trie().empty() ? nullptr : set.trie().data()),
         bounds_(bounds),
         n_(num_states),
         m_(rows.m),
         l_(rows.length) {}
 
-  void Run(StateId s, double* value, SequenceCode* choice) {
+  // False if the budget stopped the scan (value and choice are then unset).
+  bool Run(StateId s, double* value, SequenceCode* choice) {
     best_ = kNegInf;
     best_code_ = 0;
     if (trie_ != nullptr) Visit(0, 0, s, 0.0, 0);
+    if (stopped_) return false;
     *value = best_;
     *choice = best_code_;
+    return true;
   }
 
  private:
   void Visit(uint32_t node, int d, StateId x, double reward,
              SequenceCode code) {
+    if (stopped_ || !ticker_->Tick()) {
+      stopped_ = true;
+      return;
+    }
     const uint8_t* order = &bounds_.order[(d * n_ + x) * m_];
     const double* below = &bounds_.upper[(d + 1) * n_];
     const uint32_t* children = trie_ + size_t{node} * m_;
@@ -166,6 +180,8 @@ class TrieScan {
     }
   }
 
+  BudgetTicker* ticker_;
+  bool stopped_ = false;
   const StageRows& rows_;
   const uint32_t* trie_;
   const StageBounds& bounds_;
@@ -181,8 +197,9 @@ class SoftScan {
  public:
   SoftScan(const StageRows& rows, const StageBounds& bounds,
            const CompletionBound& bound, IncrementalBdm& bdm, double beta,
-           size_t num_states)
-      : rows_(rows),
+           size_t num_states, BudgetTicker* ticker)
+      : ticker_(ticker),
+        rows_(rows),
         bounds_(bounds),
         bound_(bound),
         bdm_(bdm),
@@ -192,20 +209,27 @@ class SoftScan {
         l_(rows.length) {}
 
   // incumbent: value and code of a known sequence (the greedy one).
-  void Run(StateId s, double incumbent, SequenceCode incumbent_code,
+  // False if the budget stopped the scan.
+  bool Run(StateId s, double incumbent, SequenceCode incumbent_code,
            double* value, SequenceCode* choice) {
     if (bdm_.chain_size() > (size_t{1} << 20)) bdm_.Clear();
     best_ = incumbent;
     best_code_ = incumbent_code;
     const BdmPrefix root = bdm_.Empty();
     Visit(0, s, 0.0, root, bound_.Bound(bdm_, root), 0);
+    if (stopped_) return false;
     *value = best_;
     *choice = best_code_;
+    return true;
   }
 
  private:
   void Visit(int d, StateId x, double reward, const BdmPrefix& prefix,
              double prefix_bound, SequenceCode code) {
+    if (stopped_ || !ticker_->Tick()) {
+      stopped_ = true;
+      return;
+    }
     const uint8_t* order = &bounds_.order[(d * n_ + x) * m_];
     const double* below = &bounds_.upper[(d + 1) * n_];
     for (int k = 0; k < m_; ++k) {
@@ -233,6 +257,8 @@ class SoftScan {
     }
   }
 
+  BudgetTicker* ticker_;
+  bool stopped_ = false;
   const StageRows& rows_;
   const StageBounds& bounds_;
   const CompletionBound& bound_;
@@ -298,15 +324,37 @@ absl::Status CheckCommon(const Automaton& automaton, int stage_length,
 
 }  // namespace
 
+absl::Status ScapSolver::CheckShape(const Automaton& automaton,
+                                    int stage_length) {
+  return CheckCommon(automaton, stage_length, 1);
+}
+
 std::vector<int> StageLengths(int steps, int stage_length) {
   std::vector<int> out(steps / stage_length, stage_length);
   if (steps % stage_length != 0) out.push_back(steps % stage_length);
   return out;
 }
 
+namespace {
+
+// Memory of the solution and of one stage's bounds, charged before solving.
+absl::Status ChargeSolve(WorkBudget* budget, const Automaton& automaton,
+                         const std::vector<int>& lengths) {
+  const int64_t n = automaton.num_states();
+  const int64_t stages = static_cast<int64_t>(lengths.size());
+  const int64_t l = *std::max_element(lengths.begin(), lengths.end());
+  const int64_t m = automaton.num_actions();
+  const int64_t bytes = (stages + 1) * n * 8 + stages * n * 8 +
+                        (l + 1) * n * 8 + l * n * m + 2 * n * 8;
+  return ChargeBudget(budget, bytes, "SCAP values");
+}
+
+}  // namespace
+
 absl::StatusOr<ScapSolution> ScapSolver::SolveHard(
     const Automaton& automaton, int stage_length,
-    absl::Span<const AdmissibleSet* const> sets, int threads) {
+    absl::Span<const AdmissibleSet* const> sets, int threads,
+    WorkBudget* budget) {
   if (absl::Status s = CheckCommon(automaton, stage_length, threads); !s.ok()) {
     return s;
   }
@@ -315,6 +363,9 @@ absl::StatusOr<ScapSolution> ScapSolver::SolveHard(
   absl::StatusOr<std::vector<const AdmissibleSet*>> per_stage =
       MatchStages(sets, lengths, automaton.num_actions(), "admissible set");
   if (!per_stage.ok()) return per_stage.status();
+  if (absl::Status s = ChargeSolve(budget, automaton, lengths); !s.ok()) {
+    return s;
+  }
   ScapSolution sol;
   sol.num_states_ = automaton.num_states();
   sol.lengths_ = lengths;
@@ -335,19 +386,31 @@ absl::StatusOr<ScapSolution> ScapSolver::SolveHard(
     SequenceCode* choice = &sol.choice_[k * n];
     const AdmissibleSet& set = *(*per_stage)[k];
     if (set.all()) {
-      SolveUnconstrained(rows, sol.num_states_, v_next, value, choice);
+      if (absl::Status s = SolveUnconstrained(rows, sol.num_states_, v_next,
+                                              value, choice, budget);
+          !s.ok()) {
+        return s;
+      }
     } else {
       StageBounds bounds;
       std::vector<double> unconstrained(n);
       std::vector<SequenceCode> unused(n);
-      SolveUnconstrained(rows, sol.num_states_, v_next, unconstrained.data(),
-                         unused.data(), &bounds);
+      if (absl::Status s = SolveUnconstrained(rows, sol.num_states_, v_next,
+                                              unconstrained.data(),
+                                              unused.data(), budget, &bounds);
+          !s.ok()) {
+        return s;
+      }
       ParallelFor(threads, n, [&](size_t begin, size_t end) {
-        TrieScan scan(rows, set, bounds, n);
+        BudgetTicker ticker(budget);
+        TrieScan scan(rows, set, bounds, n, &ticker);
         for (size_t s = begin; s < end; ++s) {
-          scan.Run(static_cast<StateId>(s), &value[s], &choice[s]);
+          if (!scan.Run(static_cast<StateId>(s), &value[s], &choice[s])) {
+            return;
+          }
         }
       });
+      if (absl::Status s = CheckBudget(budget); !s.ok()) return s;
     }
   }
   return sol;
@@ -356,7 +419,7 @@ absl::StatusOr<ScapSolution> ScapSolver::SolveHard(
 absl::StatusOr<ScapSolution> ScapSolver::SolveSoft(
     const Automaton& automaton, int stage_length,
     std::shared_ptr<const CtmTable> table, BdmConfig config,
-    absl::Span<const double> betas, int threads) {
+    absl::Span<const double> betas, int threads, WorkBudget* budget) {
   if (absl::Status s = CheckCommon(automaton, stage_length, threads); !s.ok()) {
     return s;
   }
@@ -375,15 +438,20 @@ absl::StatusOr<ScapSolution> ScapSolver::SolveSoft(
         "betas must have 1 or %d (one per stage) entries, got %d",
         lengths.size(), betas.size()));
   }
+  if (absl::Status s = ChargeSolve(budget, automaton, lengths); !s.ok()) {
+    return s;
+  }
   ScapSolution sol;
   sol.num_states_ = automaton.num_states();
   sol.lengths_ = lengths;
   for (size_t k = 0; k < lengths.size(); ++k) {
     const double beta = betas.size() == 1 ? betas[0] : betas[k];
-    if (!(std::isfinite(beta) && beta >= 0)) {
-      return absl::InvalidArgumentError(
-          absl::StrFormat("betas[%d] must be finite and >= 0, got %g",
-                          betas.size() == 1 ? 0 : k, beta));
+    if (absl::Status s =
+            CheckBeta(beta, MaxComplexityBits(*table, config, lengths[k]),
+                      automaton.reward_bound(),
+                      absl::StrFormat("betas[%d]", betas.size() == 1 ? 0 : k));
+        !s.ok()) {
+      return s;
     }
     sol.betas_.push_back(beta);
   }
@@ -421,14 +489,19 @@ absl::StatusOr<ScapSolution> ScapSolver::SolveSoft(
     double* value = &sol.values_[k * n];
     SequenceCode* choice = &sol.choice_[k * n];
     StageBounds bounds;
-    SolveUnconstrained(rows, sol.num_states_, v_next, upper.data(),
-                       greedy.data(), &bounds);
+    if (absl::Status s =
+            SolveUnconstrained(rows, sol.num_states_, v_next, upper.data(),
+                               greedy.data(), budget, &bounds);
+        !s.ok()) {
+      return s;
+    }
     const double beta = sol.betas_[k];
     const CompletionBound& bound = *bound_of[l];
     const size_t chunk = (n + threads - 1) / threads;
     ParallelFor(threads, n, [&](size_t begin, size_t end) {
       IncrementalBdm& bdm = bdms[begin / chunk];
-      SoftScan scan(rows, bounds, bound, bdm, beta, n);
+      BudgetTicker ticker(budget);
+      SoftScan scan(rows, bounds, bound, bdm, beta, n, &ticker);
       Symbol symbols[StageClasses::kMaxLength];
       for (size_t s = begin; s < end; ++s) {
         for (int d = 0; d < l; ++d) {
@@ -437,10 +510,13 @@ absl::StatusOr<ScapSolution> ScapSolver::SolveSoft(
         const double incumbent =
             upper[s] - beta * estimator->EstimateUnchecked(
                                   absl::MakeConstSpan(symbols, l));
-        scan.Run(static_cast<StateId>(s), incumbent, greedy[s], &value[s],
-                 &choice[s]);
+        if (!scan.Run(static_cast<StateId>(s), incumbent, greedy[s], &value[s],
+                      &choice[s])) {
+          return;
+        }
       }
     });
+    if (absl::Status s = CheckBudget(budget); !s.ok()) return s;
   }
   return sol;
 }

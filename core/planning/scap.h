@@ -24,7 +24,10 @@
 //
 // ScapSolution is immutable after solving; safe to share across threads.
 // The solvers may use `threads` worker threads (states are split between
-// them); the result does not depend on the thread count.
+// them); the result does not depend on the thread count. Both take an
+// optional WorkBudget: charged the solution's memory before solving, polled
+// by every worker at least every few thousand trie or search nodes, and its
+// stop status returned (no partial solution).
 #ifndef KPLAN_CORE_PLANNING_SCAP_H_
 #define KPLAN_CORE_PLANNING_SCAP_H_
 
@@ -35,6 +38,7 @@
 #include "absl/status/statusor.h"
 #include "absl/types/span.h"
 #include "core/automaton/automaton.h"
+#include "core/budget/work_budget.h"
 #include "core/complexity/bdm.h"
 #include "core/planning/admissible_set.h"
 #include "core/planning/stage_classes.h"
@@ -88,13 +92,20 @@ class ScapSolution {
 
 class ScapSolver {
  public:
+  // The solvers' rules on the automaton and the stage length, for callers
+  // that validate before any work: INVALID_ARGUMENT unless 1 <=
+  // stage_length <= StageClasses::kMaxLength and num_actions <= 15 (actions
+  // are packed in 4 bits).
+  static absl::Status CheckShape(const Automaton& automaton, int stage_length);
+
   // Hard version. sets[k] is A_k for stage k (lengths must match
   // StageLengths(T + 1, stage_length)); a single set is used for every stage
   // of its length. INVALID_ARGUMENT on mismatched lengths or action counts,
   // or threads < 1.
   static absl::StatusOr<ScapSolution> SolveHard(
       const Automaton& automaton, int stage_length,
-      absl::Span<const AdmissibleSet* const> sets, int threads = 1);
+      absl::Span<const AdmissibleSet* const> sets, int threads = 1,
+      WorkBudget* budget = nullptr);
 
   // Soft version with K = BDM under (table, config). betas has one entry
   // per stage or a single one for all, each finite and >= 0.
@@ -103,7 +114,8 @@ class ScapSolver {
   static absl::StatusOr<ScapSolution> SolveSoft(
       const Automaton& automaton, int stage_length,
       std::shared_ptr<const CtmTable> table, BdmConfig config,
-      absl::Span<const double> betas, int threads = 1);
+      absl::Span<const double> betas, int threads = 1,
+      WorkBudget* budget = nullptr);
 };
 
 }  // namespace kplan

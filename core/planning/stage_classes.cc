@@ -7,13 +7,28 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/str_format.h"
+#include "core/budget/budgeted_sort.h"
 #include "core/complexity/symbols.h"
 
 namespace kplan {
 
+int64_t StageClasses::Count(int num_actions, int length) {
+  // S(n, d) = d * S(n - 1, d) + S(n - 1, d - 1); row n = length. The values
+  // for length <= 16 stay below 2^40, so only the sum can saturate.
+  int64_t row[kMaxLength + 1] = {1};
+  for (int n = 1; n <= length; ++n) {
+    for (int d = n; d >= 1; --d) row[d] = d * row[d] + row[d - 1];
+    row[0] = 0;
+  }
+  int64_t total = 0;
+  for (int d = 1; d <= std::min(num_actions, length); ++d) total += row[d];
+  return total;
+}
+
 absl::StatusOr<StageClasses> StageClasses::Create(const BdmEstimator& estimator,
                                                   int num_actions, int length,
-                                                  int64_t max_classes) {
+                                                  int64_t max_classes,
+                                                  WorkBudget* budget) {
   if (length < 1 || length > kMaxLength) {
     return absl::InvalidArgumentError(absl::StrFormat(
         "stage length must be in 1..%d, got %d", kMaxLength, length));
@@ -22,6 +37,17 @@ absl::StatusOr<StageClasses> StageClasses::Create(const BdmEstimator& estimator,
     return absl::InvalidArgumentError(absl::StrFormat(
         "num_actions must be in 1..%d (the table alphabet), got %d",
         estimator.table().alphabet(), num_actions));
+  }
+  const int64_t count = Count(num_actions, length);
+  if (count > max_classes) {
+    return absl::ResourceExhaustedError(absl::StrFormat(
+        "%d classes of length %d over %d actions, more than max_classes = %d",
+        count, length, num_actions, max_classes));
+  }
+  if (absl::Status st =
+          ChargeBudget(budget, count * 16, "enumerating stage classes");
+      !st.ok()) {
+    return st;
   }
   StageClasses c;
   c.length_ = length;
@@ -38,14 +64,16 @@ absl::StatusOr<StageClasses> StageClasses::Create(const BdmEstimator& estimator,
   }
   // Restricted growth strings with at most num_actions labels.
   std::vector<std::pair<double, SequenceCode>> all;
+  all.reserve(static_cast<size_t>(count));
   Symbol s[kMaxLength];
-  bool too_many = false;
+  bool stop = false;
+  BudgetTicker ticker(budget);
   // gen(i, k): fill s[i..) after a prefix using k labels.
   std::function<void(int, int)> gen = [&](int i, int k) {
-    if (too_many) return;
+    if (stop) return;
     if (i == length) {
-      if (static_cast<int64_t>(all.size()) >= max_classes) {
-        too_many = true;
+      if (!ticker.Tick()) {
+        stop = true;
         return;
       }
       SequenceCode code = 0;
@@ -61,12 +89,13 @@ absl::StatusOr<StageClasses> StageClasses::Create(const BdmEstimator& estimator,
     }
   };
   gen(0, 0);
-  if (too_many) {
-    return absl::ResourceExhaustedError(
-        absl::StrFormat("more than max_classes = %d classes of length %d",
-                        max_classes, length));
+  if (stop) return ticker.status();
+  if (absl::Status st = SortWithBudget(all, budget); !st.ok()) return st;
+  if (absl::Status st =
+          ChargeBudget(budget, count * kBytesPerClass, "storing stage classes");
+      !st.ok()) {
+    return st;
   }
-  std::sort(all.begin(), all.end());
   c.codes_.reserve(all.size());
   c.complexity_.reserve(all.size());
   c.distinct_.reserve(all.size());
@@ -82,6 +111,9 @@ absl::StatusOr<StageClasses> StageClasses::Create(const BdmEstimator& estimator,
     running += c.labelings_[d];
     c.cumulative_.push_back(running);
   }
+  all.clear();
+  all.shrink_to_fit();
+  if (budget != nullptr) budget->Release(count * 16);
   return c;
 }
 

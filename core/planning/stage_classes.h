@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "core/budget/work_budget.h"
 #include "core/complexity/bdm.h"
 
 namespace kplan {
@@ -35,12 +36,26 @@ class StageClasses {
  public:
   static constexpr int kMaxLength = 16;
 
+  // Default cap on the classes of one table.
+  static constexpr int64_t kDefaultMaxClasses = int64_t{1} << 25;
+  // Bytes a table of `classes` classes holds, and its peak while built.
+  static constexpr int64_t kBytesPerClass = 25;
+  static constexpr int64_t kPeakBytesPerClass = 2 * 16 + kBytesPerClass;
+
+  // Number of classes (restricted growth strings of `length` with at most
+  // `num_actions` labels: sum over d of the Stirling numbers S(length, d)),
+  // computed without enumerating them; saturates at INT64_MAX.
+  // REQUIRES: 1 <= length <= kMaxLength, num_actions >= 1.
+  static int64_t Count(int num_actions, int length);
+
   // INVALID_ARGUMENT unless 1 <= length <= kMaxLength and
   // 1 <= num_actions <= the estimator's alphabet; RESOURCE_EXHAUSTED beyond
-  // max_classes classes. Sequences with no BDM block get complexity 0.
-  static absl::StatusOr<StageClasses> Create(const BdmEstimator& estimator,
-                                             int num_actions, int length,
-                                             int64_t max_classes = 1 << 25);
+  // max_classes classes (checked with Count() before any work). Sequences
+  // with no BDM block get complexity 0. `budget` (may be null) is polled
+  // during enumeration and sorting and charged the table's memory.
+  static absl::StatusOr<StageClasses> Create(
+      const BdmEstimator& estimator, int num_actions, int length,
+      int64_t max_classes = kDefaultMaxClasses, WorkBudget* budget = nullptr);
 
   int length() const { return length_; }
   int num_actions() const { return num_actions_; }

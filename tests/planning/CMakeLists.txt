@@ -1,5 +1,6 @@
 kplan_add_test(planning_test
   SOURCES
+    budget_stop_test.cc
     chunk_pool_test.cc
     cops_vector_test.cc
     dynamic_programming_test.cc

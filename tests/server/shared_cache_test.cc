@@ -1,5 +1,7 @@
 // SharedCache: one computation per key however many threads ask, errors
-// handed to every waiter and not cached, LRU eviction within the byte budget.
+// handed to every waiter and not cached, LRU eviction within the byte budget,
+// waiters that leave on their own budget, and a computation cancelled (and
+// not cached) once every caller has left.
 #include "server/shared_cache.h"
 
 #include <atomic>
@@ -10,6 +12,7 @@
 #include <vector>
 
 #include "absl/status/status.h"
+#include "absl/time/clock.h"
 #include "gtest/gtest.h"
 
 namespace kplan::server {
@@ -17,13 +20,19 @@ namespace {
 
 using Cache = SharedCache<std::string>;
 
+// A budget that never stops, for callers that wait as long as it takes.
+WorkBudget& Patient() {
+  static WorkBudget* budget = new WorkBudget();
+  return *budget;
+}
+
 size_t Length(const std::string& s) { return s.size(); }
 
 absl::StatusOr<Cache::Value> Get(Cache& cache, const std::string& key,
                                  int* computations) {
   return cache.GetOrCompute(
-      key,
-      [&]() -> absl::StatusOr<Cache::Value> {
+      key, Patient(),
+      [&](WorkBudget&) -> absl::StatusOr<Cache::Value> {
         ++*computations;
         return std::make_shared<const std::string>("value of " + key);
       },
@@ -63,8 +72,8 @@ TEST(SharedCacheTest, ConcurrentCallersShareOneComputation) {
   for (int i = 0; i < kThreads; ++i) {
     threads.emplace_back([&, i] {
       auto value = cache.GetOrCompute(
-          "k",
-          [&]() -> absl::StatusOr<Cache::Value> {
+          "k", Patient(),
+          [&](WorkBudget&) -> absl::StatusOr<Cache::Value> {
             ++computations;
             std::unique_lock lock(mu);
             cv.wait(lock, [&] { return lookups == kThreads; });
@@ -85,12 +94,12 @@ TEST(SharedCacheTest, ConcurrentCallersShareOneComputation) {
 TEST(SharedCacheTest, ErrorsReachTheCallerAndAreNotCached) {
   Cache cache(1 << 20);
   int computations = 0;
-  auto fail = [&]() -> absl::StatusOr<Cache::Value> {
+  auto fail = [&](WorkBudget&) -> absl::StatusOr<Cache::Value> {
     ++computations;
     return absl::InvalidArgumentError("bad key");
   };
-  auto first = cache.GetOrCompute("k", fail, Length);
-  auto second = cache.GetOrCompute("k", fail, Length);
+  auto first = cache.GetOrCompute("k", Patient(), fail, Length);
+  auto second = cache.GetOrCompute("k", Patient(), fail, Length);
   EXPECT_EQ(first.status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_EQ(second.status().message(), "bad key");
   EXPECT_EQ(computations, 2);
@@ -104,8 +113,8 @@ TEST(SharedCacheTest, EvictsLeastRecentlyUsedWithinBudget) {
   Cache cache(kBudget);
   auto put = [&](const std::string& key) {
     return cache.GetOrCompute(
-        key,
-        []() -> absl::StatusOr<Cache::Value> {
+        key, Patient(),
+        [](WorkBudget&) -> absl::StatusOr<Cache::Value> {
           return std::make_shared<const std::string>(1000, 'x');
         },
         Length);
@@ -127,8 +136,8 @@ TEST(SharedCacheTest, ValueLargerThanBudgetIsReturnedButNotKept) {
   Cache cache(64);
   int computations = 0;
   auto big = cache.GetOrCompute(
-      "big",
-      [&]() -> absl::StatusOr<Cache::Value> {
+      "big", Patient(),
+      [&](WorkBudget&) -> absl::StatusOr<Cache::Value> {
         ++computations;
         return std::make_shared<const std::string>(1000, 'y');
       },
@@ -137,6 +146,111 @@ TEST(SharedCacheTest, ValueLargerThanBudgetIsReturnedButNotKept) {
   EXPECT_EQ((*big)->size(), 1000u);
   EXPECT_EQ(cache.stats().entries, 0);
   EXPECT_EQ(cache.stats().bytes, 0);
+}
+
+// A waiter whose own budget stops leaves with its status; the computation
+// goes on for the caller that still wants it.
+TEST(SharedCacheTest, WaiterLeavesOnItsOwnBudget) {
+  Cache cache(1 << 20);
+  std::mutex mu;
+  std::condition_variable cv;
+  bool started = false, release = false;
+  std::thread owner_thread;
+  absl::StatusOr<Cache::Value> owner_result;
+  owner_thread = std::thread([&] {
+    owner_result = cache.GetOrCompute(
+        "k", Patient(),
+        [&](WorkBudget& work) -> absl::StatusOr<Cache::Value> {
+          std::unique_lock lock(mu);
+          started = true;
+          cv.notify_all();
+          cv.wait(lock, [&] { return release; });
+          return std::make_shared<const std::string>("v");
+        },
+        Length);
+  });
+  {
+    std::unique_lock lock(mu);
+    cv.wait(lock, [&] { return started; });
+  }
+  WorkBudget impatient(WorkLimits{absl::Now() + absl::Milliseconds(20)});
+  auto waiter = cache.GetOrCompute(
+      "k", impatient,
+      [](WorkBudget&) -> absl::StatusOr<Cache::Value> {
+        ADD_FAILURE() << "the waiter must not compute";
+        return absl::InternalError("computed twice");
+      },
+      Length);
+  EXPECT_EQ(waiter.status().code(), absl::StatusCode::kDeadlineExceeded);
+  {
+    std::lock_guard lock(mu);
+    release = true;
+  }
+  cv.notify_all();
+  owner_thread.join();
+  ASSERT_TRUE(owner_result.ok());
+  EXPECT_EQ(**owner_result, "v");
+  EXPECT_EQ(cache.stats().entries, 1);
+  EXPECT_EQ(cache.stats().abandoned, 0);
+}
+
+// When the owner and every waiter have gone, the computation is cancelled
+// through its budget, its result is not cached, and the key starts afresh.
+TEST(SharedCacheTest, LastCallerLeavingCancelsTheComputation) {
+  Cache cache(1 << 20);
+  std::atomic<bool> cancel{false};
+  WorkBudget caller(WorkLimits{}, &cancel);
+  std::atomic<bool> running{false};
+  std::thread canceller([&] {
+    while (!running.load()) std::this_thread::yield();
+    cancel.store(true);
+  });
+  int loops = 0;
+  auto result = cache.GetOrCompute(
+      "k", caller,
+      [&](WorkBudget& work) -> absl::StatusOr<Cache::Value> {
+        running.store(true);
+        // Runs until its budget stops it: only the caller leaving can.
+        while (true) {
+          if (absl::Status s = work.Check(); !s.ok()) return s;
+          ++loops;
+          std::this_thread::yield();
+        }
+      },
+      Length);
+  canceller.join();
+  EXPECT_EQ(result.status().code(), absl::StatusCode::kCancelled);
+  EXPECT_GT(loops, 0);
+  EXPECT_EQ(cache.stats().entries, 0);
+  EXPECT_EQ(cache.stats().abandoned, 1);
+  int computations = 0;
+  ASSERT_TRUE(Get(cache, "k", &computations).ok());
+  EXPECT_EQ(computations, 1) << "a cancelled computation must not be cached";
+}
+
+// Memory a computation charges goes to the caller's budget, and a cached
+// value's charge moves to the cache.
+TEST(SharedCacheTest, ComputationChargesTheCallerUntilCached) {
+  Cache cache(1 << 20);
+  WorkBudget caller(WorkLimits{.max_memory_bytes = 1000});
+  auto over = cache.GetOrCompute(
+      "big", caller,
+      [](WorkBudget& work) -> absl::StatusOr<Cache::Value> {
+        if (absl::Status s = work.Charge(5000, "test"); !s.ok()) return s;
+        return std::make_shared<const std::string>("never");
+      },
+      Length);
+  EXPECT_EQ(over.status().code(), absl::StatusCode::kResourceExhausted);
+  WorkBudget roomy(WorkLimits{.max_memory_bytes = 1000});
+  auto fits = cache.GetOrCompute(
+      "small", roomy,
+      [](WorkBudget& work) -> absl::StatusOr<Cache::Value> {
+        if (absl::Status s = work.Charge(500, "test"); !s.ok()) return s;
+        return std::make_shared<const std::string>("v");
+      },
+      Length);
+  ASSERT_TRUE(fits.ok());
+  EXPECT_EQ(roomy.charged(), 0);
 }
 
 }  // namespace

@@ -1,0 +1,2 @@
+target_sources(kplan_core PRIVATE
+  work_budget.cc)

@@ -1,0 +1,52 @@
+// Admission: what a request holds while it works — a search slot and its
+// memory reservation — and the one budget its work polls.
+//
+// Taken only after the request has been validated (an invalid request gets
+// its INVALID_ARGUMENT even while the server is busy). Admit() refuses with
+// RESOURCE_EXHAUSTED naming the flag when no slot is free or the memory does
+// not fit (see ServerMemory). The budget stops at the call's deadline, when
+// the client cancels or the server cancels calls at shutdown (the context is
+// polled at most every WorkBudget::kPollInterval), and at the reserved
+// memory.
+#ifndef KPLAN_SERVER_ADMISSION_H_
+#define KPLAN_SERVER_ADMISSION_H_
+
+#include <cstdint>
+#include <memory>
+
+#include "absl/status/statusor.h"
+#include "core/budget/work_budget.h"
+#include "grpcpp/grpcpp.h"
+#include "server/search_slots.h"
+#include "server/server_memory.h"
+#include "server/server_state.h"
+
+namespace kplan::server {
+
+class Admission {
+ public:
+  // `memory_bytes`: everything the request may allocate, reserved from
+  // ServerMemory; `work_memory_bytes` (<= memory_bytes): the part charged
+  // through budget() (the rest is held by objects that count their own, a
+  // PlanSearch, or already allocated, the automaton); `max_nodes`: its node
+  // budget (0: none). `slot`: whether it takes a search slot.
+  static absl::StatusOr<std::unique_ptr<Admission>> Admit(
+      ServerState& state, grpc::ServerContext* context, int64_t memory_bytes,
+      int64_t work_memory_bytes, int64_t max_nodes, bool slot = true);
+
+  WorkBudget& budget() { return *budget_; }
+  int64_t memory_bytes() const { return memory_.bytes(); }
+
+ private:
+  Admission(ServerState& state, int64_t memory_bytes, bool slot)
+      : slot_(slot ? &state.slots : nullptr),
+        memory_(&state.memory, memory_bytes) {}
+
+  SearchSlots::Lease slot_;
+  ServerMemory::Lease memory_;
+  std::unique_ptr<WorkBudget> budget_;
+};
+
+}  // namespace kplan::server
+
+#endif  // KPLAN_SERVER_ADMISSION_H_

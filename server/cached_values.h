@@ -1,0 +1,47 @@
+// The shared precomputed values of the planning RPCs, each from its
+// SharedCache with a key built by CacheKey: DP solutions, completion bounds,
+// sorted stage classes and admissible sets. Each computation runs under the
+// caller's WorkBudget (see SharedCache) and is bounded by the server's caps.
+#ifndef KPLAN_SERVER_CACHED_VALUES_H_
+#define KPLAN_SERVER_CACHED_VALUES_H_
+
+#include <cstdint>
+#include <memory>
+
+#include "absl/status/statusor.h"
+#include "core/budget/work_budget.h"
+#include "core/planning/admissible_set.h"
+#include "core/planning/completion_bound.h"
+#include "core/planning/dynamic_programming.h"
+#include "core/planning/stage_classes.h"
+#include "server/automaton_mapping.h"
+#include "server/estimator_mapping.h"
+#include "server/server_state.h"
+
+namespace kplan::server {
+
+absl::StatusOr<std::shared_ptr<const DpSolution>> CachedDp(
+    ServerState& state, const ResolvedAutomaton& automaton, WorkBudget& budget);
+
+absl::StatusOr<std::shared_ptr<const CompletionBound>> CachedBound(
+    ServerState& state, const ResolvedEstimator& estimator, uint32_t length,
+    WorkBudget& budget);
+
+absl::StatusOr<std::shared_ptr<const StageClasses>> CachedClasses(
+    ServerState& state, const ResolvedEstimator& estimator, int actions,
+    int length, WorkBudget& budget);
+
+// How an admissible set is built: from the classes, or by the appendix's
+// search with a margin.
+struct AdmissibleMethod {
+  bool search = false;
+  double margin = 0;
+};
+
+absl::StatusOr<std::shared_ptr<const AdmissibleSet>> CachedAdmissible(
+    ServerState& state, const ResolvedEstimator& estimator, int actions,
+    int length, double limit, AdmissibleMethod method, WorkBudget& budget);
+
+}  // namespace kplan::server
+
+#endif  // KPLAN_SERVER_CACHED_VALUES_H_

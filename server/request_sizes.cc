@@ -1,0 +1,56 @@
+#include "server/request_sizes.h"
+
+#include "absl/strings/str_format.h"
+#include "server/automaton_mapping.h"
+
+namespace kplan::server {
+namespace {
+
+// Upper bounds of protobuf's encoding: a tag and a length prefix, a varint.
+constexpr int64_t kFieldOverhead = 6;
+constexpr int64_t kVarint32 = 5;
+
+}  // namespace
+
+int64_t AutomatonBytes(const Automaton& automaton) {
+  const int64_t layers = automaton.stationary() ? 1 : automaton.steps();
+  return layers * automaton.num_states() * automaton.num_actions() *
+         static_cast<int64_t>(sizeof(StateId) + sizeof(double));
+}
+
+int64_t ActionNamesBytes(const Automaton& automaton) {
+  int64_t bytes = 0;
+  for (const std::string& name : automaton.action_names()) {
+    bytes += kFieldOverhead + static_cast<int64_t>(name.size());
+  }
+  return bytes;
+}
+
+int64_t RunBytes(const Automaton& automaton, bool grid, bool names) {
+  const int64_t steps = automaton.steps();
+  int64_t longest_name = 0;
+  for (const std::string& name : automaton.action_names()) {
+    longest_name = std::max<int64_t>(longest_name, name.size());
+  }
+  // Packed action indices (< 64: one byte), one digit each, states.
+  int64_t bytes = 256 + steps * 2 + (steps + 1) * kVarint32;
+  if (grid) bytes += (steps + 1) * (2 + 2 * (1 + kVarint32));
+  if (names) bytes += steps * (kFieldOverhead + longest_name);
+  return bytes;
+}
+
+int64_t GridBytes(const std::optional<GridSpec>& grid) {
+  if (!grid.has_value()) return 0;
+  return static_cast<int64_t>(ToProto(*grid).ByteSizeLong());
+}
+
+absl::Status CheckResponseBytes(int64_t bytes, const ServerLimits& limits,
+                                const char* what, const char* remedy) {
+  if (bytes <= limits.max_response_bytes) return absl::OkStatus();
+  return absl::InvalidArgumentError(
+      absl::StrFormat("%s would be about %d bytes, more than this server's "
+                      "--max_response_bytes = %d; reduce %s",
+                      what, bytes, limits.max_response_bytes, remedy));
+}
+
+}  // namespace kplan::server
