@@ -8,11 +8,14 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/time/clock.h"
+#include "core/complexity/symbols.h"
 #include "core/planning/objective_bounds.h"
 #include "core/planning/scap.h"
 #include "server/admission.h"
@@ -133,10 +136,11 @@ absl::StatusOr<ValidScap> Validate(const ServerState& state,
         PerStage(hard.limits(), stages, "hard.limits", true);
     if (!limits.ok()) return limits.status();
     out.limits = *std::move(limits);
-    if (hard.has_margin() &&
-        !(hard.margin() >= 0 && std::isfinite(hard.margin()))) {
-      return absl::InvalidArgumentError(absl::StrFormat(
-          "hard.margin must be finite and >= 0, got %g", hard.margin()));
+    // +inf is allowed: the search then visits all of A^l, within the
+    // request's budget.
+    if (hard.has_margin() && !(hard.margin() >= 0)) {
+      return absl::InvalidArgumentError(
+          absl::StrFormat("hard.margin must be >= 0, got %g", hard.margin()));
     }
     out.method.search = hard.method() == v1::ADMISSIBLE_METHOD_SEARCH;
     out.method.margin = hard.has_margin() ? hard.margin() : kDefaultMargin;
@@ -279,15 +283,16 @@ grpc::Status HandleScap(ServerState& state, grpc::ServerContext* context,
       return ToGrpc(extracted.status());
     }
     plan->set_feasible(true);
-    std::string digits;
     for (int a : extracted->actions) {
       plan->add_actions(a);
       if (request.include_action_names()) {
         plan->add_action_names(m.action_names()[a]);
       }
-      digits.push_back(static_cast<char>('0' + a));
     }
-    if (m.num_actions() <= kMaxAlphabet) plan->set_digits(digits);
+    if (std::optional<std::string> digits =
+            FormatDigits(extracted->actions, m.num_actions())) {
+      plan->set_digits(*digits);
+    }
     for (StateId s : extracted->states) plan->add_states(s);
     if (valid->automaton.grid.has_value()) {
       AppendCells(*valid->automaton.grid, extracted->states,

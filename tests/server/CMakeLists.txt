@@ -3,6 +3,7 @@ target_link_libraries(kplan_server_test_support PUBLIC kplan_test_support
   absl::status absl::statusor absl::strings absl::time)
 
 kplan_add_test(server_test SOURCES
+  bounded_request_test.cc
   estimate_complexity_test.cc
   invalid_spec_test.cc
   planning_rpc_test.cc
@@ -28,3 +29,11 @@ kplan_add_test(fault_test SOURCES fault_test.cc
 target_compile_definitions(fault_test PRIVATE
   KPLAN_SERVER_BINARY="$<TARGET_FILE:kplan-server>")
 add_dependencies(fault_test kplan-server)
+
+# Makes its certificates with the openssl command (skipped without it).
+kplan_add_test(tls_test SOURCES tls_test.cc
+  LIBS kplan_server_test_support kplan_proto)
+target_compile_definitions(tls_test PRIVATE
+  KPLAN_SERVER_BINARY="$<TARGET_FILE:kplan-server>"
+  KPLAN_CLI_BINARY="$<TARGET_FILE:kplan>")
+add_dependencies(tls_test kplan-server kplan)
