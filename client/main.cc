@@ -37,6 +37,12 @@ constexpr char kUsage[] =
     "--goal corner|center|X,Y, --actions 4|5|8|9, --horizon T.\n"
     "Output: --format text|jsonl, --svg FILE.\n"
     "\n"
+    "Exit status: 0 on success, also when a cops or plan search stops at its\n"
+    "node or memory budget (--max_nodes, --max_memory_bytes): the sequences\n"
+    "found are printed, then a note on stderr names the budget; 1 when the\n"
+    "server or the RPC failed (the status and message go to stderr; a\n"
+    "deadline, --timeout_ms, is DEADLINE_EXCEEDED); 2 on bad usage.\n"
+    "\n"
     "Common flags: --server HOST:PORT (default localhost:50051), "
     "--timeout_ms N.\nRun with --helpfull for every flag.";
 

@@ -90,11 +90,10 @@ void ProgressLine(const v1::Progress& p) {
   std::fflush(stderr);
 }
 
-const char* StopName(v1::StopReason r) {
-  return v1::StopReason_Name(r).c_str() + std::string("STOP_REASON_").size();
-}
-
-// Streams Cops or Plan events; prints solutions as they arrive.
+// Streams Cops or Plan events; prints solutions as they arrive. A search that
+// stopped on its node or memory budget has ended normally (status OK): its
+// solutions are printed, then a note on stderr says which budget stopped it,
+// and the exit status is 0.
 template <typename Response>
 int ConsumeSearch(grpc::ClientReader<Response>* reader) {
   Response event;
@@ -129,20 +128,12 @@ int ConsumeSearch(grpc::ClientReader<Response>* reader) {
   if (has_summary) {
     const v1::Progress& p = summary.progress();
     if (Jsonl()) {
-      std::printf(
-          "{\"summary\":{\"stop_reason\":\"%s\",\"solutions\":%lld,"
-          "\"nodes_expanded\":%lld,\"elapsed_seconds\":%.6f,"
-          "\"optimal_reward\":%.17g,\"bytes_per_node\":%lld}}\n",
-          StopName(summary.stop_reason()),
-          static_cast<long long>(p.solutions()),
-          static_cast<long long>(p.nodes_expanded()), p.elapsed_seconds(),
-          summary.optimal_reward(),
-          static_cast<long long>(summary.bytes_per_node()));
+      std::printf("%s\n", JsonSearchSummary(summary).c_str());
     } else {
       std::printf(
           "stopped: %s after %lld solutions, %lld nodes, %.3f s "
           "(optimal reward %g)\n",
-          StopName(summary.stop_reason()),
+          StopName(summary.stop_reason()).c_str(),
           static_cast<long long>(p.solutions()),
           static_cast<long long>(p.nodes_expanded()), p.elapsed_seconds(),
           summary.optimal_reward());
@@ -166,7 +157,19 @@ int ConsumeSearch(grpc::ClientReader<Response>* reader) {
     }
   }
   if (!status.ok()) return ReportError(status);
+  if (has_summary) {
+    std::fflush(stdout);
+    const std::string note = BudgetStopNote(summary);
+    if (!note.empty()) std::fprintf(stderr, "kplan: %s\n", note.c_str());
+  }
   return kExitOk;
+}
+
+// Jsonl prints each solution's action names as it arrives, before the
+// Summary (which has them once): ask for them in every solution.
+template <typename Request>
+void AskActionNamesIfPrinted(Request* request) {
+  if (Jsonl()) request->set_include_action_names(true);
 }
 
 absl::StatusOr<std::vector<double>> ParseList(const std::string& text,
@@ -274,6 +277,7 @@ int RunCops(const std::vector<std::string>& args) {
   if (absl::GetFlag(FLAGS_progress_interval_ms) > 0) {
     request.set_progress_interval_ms(absl::GetFlag(FLAGS_progress_interval_ms));
   }
+  AskActionNamesIfPrinted(&request);
   auto stub = v1::Planner::NewStub(MakeChannel());
   grpc::ClientContext context;
   SetDeadline(context);
@@ -299,6 +303,7 @@ int RunPlan(const std::vector<std::string>& args) {
   if (absl::GetFlag(FLAGS_progress_interval_ms) > 0) {
     request.set_progress_interval_ms(absl::GetFlag(FLAGS_progress_interval_ms));
   }
+  AskActionNamesIfPrinted(&request);
   auto stub = v1::Planner::NewStub(MakeChannel());
   grpc::ClientContext context;
   SetDeadline(context);
@@ -387,7 +392,7 @@ int RunScap(const std::vector<std::string>& args) {
   std::vector<std::string> labels;
   for (const v1::ScapPlan& plan : result.plans()) {
     if (Jsonl()) {
-      std::printf("%s\n", JsonScapPlan(plan).c_str());
+      std::printf("%s\n", JsonScapPlan(plan, result.action_names()).c_str());
     } else if (!plan.feasible()) {
       std::printf("from state %d: no plan satisfies the limits\n",
                   plan.start_state());

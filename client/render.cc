@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
@@ -199,17 +200,35 @@ std::string JsonNames(
   return absl::StrCat("[", absl::StrJoin(out, ","), "]");
 }
 
+// The names of `actions`: `own` when the message carries them, else looked
+// up in `table` (an index outside it shows as the index).
+std::string JsonActionNames(
+    const google::protobuf::RepeatedField<int32_t>& actions,
+    const google::protobuf::RepeatedPtrField<std::string>& own,
+    const google::protobuf::RepeatedPtrField<std::string>& table) {
+  if (!own.empty() || table.empty()) return JsonNames(own);
+  std::vector<std::string> out;
+  for (int32_t a : actions) {
+    out.push_back(
+        JsonString(a >= 0 && a < table.size() ? table[a] : absl::StrCat(a)));
+  }
+  return absl::StrCat("[", absl::StrJoin(out, ","), "]");
+}
+
 }  // namespace
 
-std::string JsonScapPlan(const v1::ScapPlan& p) {
+std::string JsonScapPlan(
+    const v1::ScapPlan& p,
+    const google::protobuf::RepeatedPtrField<std::string>& action_names) {
   return absl::StrFormat(
       "{\"start_state\":%d,\"feasible\":%s,\"reward\":%s,\"objective\":%s,"
       "\"stage_complexity\":%s,\"actions\":%s,\"digits\":%s,"
       "\"states\":[%s],\"cells\":%s}",
       p.start_state(), p.feasible() ? "true" : "false", JsonDouble(p.reward()),
       JsonDouble(p.objective()), JsonDoubles(p.stage_complexity()),
-      JsonNames(p.action_names()), JsonString(p.digits()),
-      absl::StrJoin(p.states(), ","), JsonCells(p.cells()));
+      JsonActionNames(p.actions(), p.action_names(), action_names),
+      JsonString(p.digits()), absl::StrJoin(p.states(), ","),
+      JsonCells(p.cells()));
 }
 
 std::string JsonScapSummary(const v1::ScapResult& r, bool values) {
@@ -222,15 +241,66 @@ std::string JsonScapSummary(const v1::ScapResult& r, bool values) {
   return out + "}}";
 }
 
-std::string JsonSolution(const v1::Solution& s) {
+std::string JsonSolution(
+    const v1::Solution& s,
+    const google::protobuf::RepeatedPtrField<std::string>& action_names) {
   return absl::StrFormat(
       "{\"rank\":%d,\"complexity\":%s,\"reward\":%s,\"objective\":%s,"
       "\"actions\":%s,\"digits\":%s,\"states\":[%s],\"cells\":%s,"
       "\"nodes_expanded\":%d,\"elapsed_seconds\":%.6f}",
       s.rank(), JsonDouble(s.complexity()), JsonDouble(s.reward()),
-      JsonDouble(s.objective()), JsonNames(s.action_names()),
+      JsonDouble(s.objective()),
+      JsonActionNames(s.actions(), s.action_names(), action_names),
       JsonString(s.digits()), absl::StrJoin(s.states(), ","),
       JsonCells(s.cells()), s.nodes_expanded(), s.elapsed_seconds());
+}
+
+std::string StopName(v1::StopReason reason) {
+  const std::string& name = v1::StopReason_Name(reason);
+  constexpr absl::string_view kPrefix = "STOP_REASON_";
+  return absl::StartsWith(name, kPrefix) ? name.substr(kPrefix.size()) : name;
+}
+
+std::string JsonSearchSummary(const v1::Summary& summary) {
+  const v1::Progress& p = summary.progress();
+  return absl::StrFormat(
+      "{\"summary\":{\"stop_reason\":\"%s\",\"solutions\":%d,"
+      "\"nodes_expanded\":%d,\"elapsed_seconds\":%.6f,"
+      "\"optimal_reward\":%s,\"bytes_per_node\":%d,\"action_names\":%s}}",
+      StopName(summary.stop_reason()), p.solutions(), p.nodes_expanded(),
+      p.elapsed_seconds(), JsonDouble(summary.optimal_reward()),
+      summary.bytes_per_node(), JsonNames(summary.action_names()));
+}
+
+std::string BudgetStopNote(const v1::Summary& summary) {
+  const v1::Progress& p = summary.progress();
+  std::string budget;
+  switch (summary.stop_reason()) {
+    case v1::STOP_REASON_NODE_LIMIT:
+      budget = absl::StrFormat(
+          "its node budget (%d nodes expanded; --max_nodes, "
+          "budget.max_nodes)",
+          p.nodes_expanded());
+      break;
+    case v1::STOP_REASON_MEMORY_LIMIT:
+      budget = absl::StrFormat(
+          "its memory budget (%.1f MiB in use; --max_memory_bytes, "
+          "budget.max_memory_bytes)",
+          static_cast<double>(p.memory_bytes()) / (1 << 20));
+      break;
+    default:
+      return "";
+  }
+  const std::string found =
+      p.solutions() == 0
+          ? std::string("before finding a sequence")
+          : absl::StrFormat(
+                "after %d solutions, which are valid results; more may exist",
+                p.solutions());
+  return absl::StrFormat(
+      "note: the search stopped at %s %s: raise the budget (up to the "
+      "server's cap) to search further",
+      budget, found);
 }
 
 }  // namespace kplan::client

@@ -74,12 +74,15 @@ void AppendCells(const GridSpec& grid, const std::vector<StateId>& states,
 }
 
 void FillSolution(const PlanResult& r, const Automaton& automaton,
-                  const std::optional<GridSpec>& grid, v1::Solution* out) {
+                  const std::optional<GridSpec>& grid,
+                  bool include_action_names, v1::Solution* out) {
   out->set_rank(r.rank);
   std::string digits;
   for (int a : r.actions) {
     out->add_actions(a);
-    out->add_action_names(automaton.action_names()[a]);
+    if (include_action_names) {
+      out->add_action_names(automaton.action_names()[a]);
+    }
     digits.push_back(static_cast<char>('0' + a));
   }
   // Digit strings only exist for alphabets the estimators accept.
@@ -122,24 +125,13 @@ v1::StopReason ToProto(StopReason reason) {
   return v1::STOP_REASON_UNSPECIFIED;
 }
 
-grpc::Status FinalStatus(StopReason reason, const SearchBudget& budget,
-                         int64_t solutions) {
+grpc::Status FinalStatus(StopReason reason, int64_t solutions) {
   switch (reason) {
     case StopReason::kFoundK:
     case StopReason::kExhausted:
-      return grpc::Status::OK;
     case StopReason::kNodeLimit:
-      return grpc::Status(
-          grpc::StatusCode::RESOURCE_EXHAUSTED,
-          absl::StrFormat("budget.max_nodes: the search expanded its %d nodes "
-                          "after %d solutions",
-                          budget.max_nodes, solutions));
     case StopReason::kMemoryLimit:
-      return grpc::Status(
-          grpc::StatusCode::RESOURCE_EXHAUSTED,
-          absl::StrFormat("budget.max_memory_bytes: the search would exceed %d "
-                          "bytes after %d solutions",
-                          budget.max_memory_bytes, solutions));
+      return grpc::Status::OK;
     case StopReason::kDeadline:
       return grpc::Status(
           grpc::StatusCode::DEADLINE_EXCEEDED,

@@ -28,15 +28,22 @@ absl::StatusOr<SearchBudget> ToCoreBudget(const v1::SearchBudget& proto,
 // Milliseconds between progress events: default 500, at least 10.
 absl::StatusOr<absl::Duration> ProgressInterval(bool has, int32_t ms);
 
+// Solution.action_names only when `include_action_names` (the request asked
+// for them; otherwise the Summary carries the names once).
 void FillSolution(const PlanResult& result, const Automaton& automaton,
-                  const std::optional<GridSpec>& grid, v1::Solution* out);
+                  const std::optional<GridSpec>& grid,
+                  bool include_action_names, v1::Solution* out);
 void FillProgress(const SearchStats& stats, v1::Progress* out);
 v1::StopReason ToProto(StopReason reason);
 
-// OK for kFoundK and kExhausted; RESOURCE_EXHAUSTED naming the budget for
-// node and memory limits; DEADLINE_EXCEEDED; CANCELLED.
-grpc::Status FinalStatus(StopReason reason, const SearchBudget& budget,
-                         int64_t solutions);
+// The status that ends a search stream after its Summary. An anytime search
+// that stops on a budget it was given (or took from the server's caps) ends
+// normally: OK for kFoundK, kExhausted, kNodeLimit and kMemoryLimit, with
+// Summary.stop_reason saying which. DEADLINE_EXCEEDED for kDeadline and
+// CANCELLED for kCancelled, which the caller asked for. (RESOURCE_EXHAUSTED
+// is for refusals before a search starts: slots, server memory, message
+// size.)
+grpc::Status FinalStatus(StopReason reason, int64_t solutions);
 
 // Cells of a state sequence in a grid world.
 void AppendCells(const GridSpec& grid, const std::vector<StateId>& states,

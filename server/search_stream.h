@@ -8,8 +8,10 @@
 // completion queue, a lock and often a futex: asked at every step it cost
 // a third of a large search's time.) Writes
 // block while the client is not reading (HTTP/2 flow control), which pauses
-// the search instead of buffering results without bound. The last event is
-// the Summary; the status says why the search stopped (see FinalStatus).
+// the search instead of buffering results without bound. Solutions carry
+// action names only when `include_action_names`; the Summary always has
+// them, once. The last event is the Summary (stop_reason says why the search
+// stopped); the status is OK for budget stops too (see FinalStatus).
 // kplan_nodes_expanded_total{method} grows at every progress tick, so a
 // scrape shows a running search advance (or stall on a slow reader).
 #ifndef KPLAN_SERVER_SEARCH_STREAM_H_
@@ -29,8 +31,9 @@ inline constexpr absl::Duration kCancelPollInterval = absl::Milliseconds(5);
 
 template <typename Response>
 grpc::Status StreamSearch(grpc::ServerContext* context, PlanSearch& search,
-                          const SearchBudget& budget, absl::Duration interval,
+                          absl::Duration interval,
                           const ResolvedAutomaton& automaton,
+                          bool include_action_names,
                           grpc::ServerWriter<Response>* writer, RequestLog& log,
                           Metrics* metrics, const char* method) {
   absl::Time next_progress = absl::Now() + interval;
@@ -47,7 +50,7 @@ grpc::Status StreamSearch(grpc::ServerContext* context, PlanSearch& search,
     if (step == PlanSearch::StepStatus::kSolution && !client_gone) {
       Response event;
       FillSolution(search.solution(), *automaton.automaton, automaton.grid,
-                   event.mutable_solution());
+                   include_action_names, event.mutable_solution());
       if (!writer->Write(event)) {
         client_gone = true;
         search.Cancel();
@@ -85,12 +88,15 @@ grpc::Status StreamSearch(grpc::ServerContext* context, PlanSearch& search,
     if (automaton.grid.has_value()) {
       *summary->mutable_grid() = ToProto(*automaton.grid);
     }
+    for (const std::string& name : automaton.automaton->action_names()) {
+      summary->add_action_names(name);
+    }
     writer->Write(event);
   }
   log.Add("solutions", stats.results);
   log.Add("nodes", stats.nodes_expanded);
   log.Add("stop", std::string(StopReasonName(search.stop_reason())));
-  return FinalStatus(search.stop_reason(), budget, stats.results);
+  return FinalStatus(search.stop_reason(), stats.results);
 }
 
 }  // namespace kplan::server

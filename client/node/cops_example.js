@@ -4,13 +4,18 @@
 //
 //   node cops_example.js --server=127.0.0.1:50051 [--size=10] [--actions=4]
 //       [--table=ctm-b4-d12] [--k=10] [--mode=paper|exact] [--timeout=60]
+//       [--max_nodes=N]
 //
-// Exit status: 0 when the search ended normally, 1 on an RPC error (the
-// status and the server's message go to stderr), 2 on bad usage.
+// Exit status: 0 when the search ended normally, also when it stopped at its
+// node budget (--max_nodes; a note on stderr says so, the solutions printed
+// are valid), 1 on an RPC error (the status and the server's message go to
+// stderr), 2 on bad usage.
 'use strict';
 
 const { parseArgs } = require('node:util');
-const { PlannerClient, eval1Room, copsRequest, grpc } = require('./kplan_client');
+const {
+  PlannerClient, eval1Room, copsRequest, stoppedOnBudget, grpc,
+} = require('./kplan_client');
 
 function usage(message) {
   console.error(`cops_example: ${message}`);
@@ -29,6 +34,7 @@ async function main() {
         k: { type: 'string', default: '10' },
         mode: { type: 'string', default: 'paper' },
         timeout: { type: 'string', default: '60' },
+        max_nodes: { type: 'string' },
       },
     }));
   } catch (e) {
@@ -36,8 +42,15 @@ async function main() {
   }
   let request;
   try {
+    // The names are printed with each solution as it arrives, before the
+    // summary that has them once: ask for them in every solution.
     request = copsRequest(eval1Room(Number(values.size), Number(values.actions)),
-        values.table, { k: Number(values.k), mode: values.mode });
+        values.table, {
+          k: Number(values.k),
+          mode: values.mode,
+          maxNodes: values.max_nodes === undefined ? undefined : Number(values.max_nodes),
+          includeActionNames: true,
+        });
   } catch (e) {
     usage(e.message);
   }
@@ -60,6 +73,10 @@ async function main() {
         console.log(`summary: ${e.stopReason}, optimal reward ${e.optimalReward}, ` +
             `${e.progress.solutions} solutions, ${e.progress.nodesExpanded} nodes ` +
             `expanded, ${(e.progress.elapsedSeconds * 1e3).toFixed(1)} ms on the server`);
+        if (stoppedOnBudget(e)) {
+          console.error(`cops: note: the search stopped at its budget (${e.stopReason}); ` +
+              `the ${e.progress.solutions} solutions are valid, more may exist`);
+        }
       }
     }
   } catch (e) {

@@ -13,6 +13,13 @@
 // ('STOP_REASON_FOUND_K'); 64-bit integers are JavaScript numbers; each
 // response names its oneof in `event` ('solution', 'progress', 'summary').
 // Errors are Error objects with a gRPC `code` (grpc.status) and `details`.
+//
+// A stream that stops on its node or memory budget ends normally (status
+// OK): the loop ends after the summary, whose stopReason says which budget
+// (stoppedOnBudget(summary)); the solutions sent are valid. Action names come
+// once, in summary.actionNames (index = action), unless the request sets
+// includeActionNames (copsRequest(..., { includeActionNames: true })), which
+// repeats them in every solution.
 'use strict';
 
 const path = require('node:path');
@@ -54,8 +61,15 @@ function eval1Room(size = 10, actions = 4) {
 
 // A CopsRequest for the k simplest optimal sequences under BDM with the
 // named CTM table (server defaults: recursive partition, block 12, min
-// length 2). mode is 'paper' (Algorithm 1) or 'exact'.
-function copsRequest(automaton, table, { k = 10, mode = 'paper', progressIntervalMs } = {}) {
+// length 2). mode is 'paper' (Algorithm 1) or 'exact'. maxNodes and
+// maxMemoryBytes bound the search (unset: the server's caps); a search that
+// reaches one stops there and the stream still ends normally.
+// includeActionNames repeats the action names in every solution (they are in
+// the summary once).
+function copsRequest(automaton, table, {
+  k = 10, mode = 'paper', progressIntervalMs, maxNodes, maxMemoryBytes,
+  includeActionNames = false,
+} = {}) {
   if (mode !== 'paper' && mode !== 'exact') {
     throw new RangeError(`mode must be paper or exact, got ${mode}`);
   }
@@ -64,9 +78,19 @@ function copsRequest(automaton, table, { k = 10, mode = 'paper', progressInterva
     estimator: { kind: 'ESTIMATOR_KIND_BDM', table },
     mode: mode === 'paper' ? 'COPS_MODE_PAPER' : 'COPS_MODE_EXACT',
     budget: { maxResults: k },
+    includeActionNames,
   };
+  if (maxNodes !== undefined) request.budget.maxNodes = maxNodes;
+  if (maxMemoryBytes !== undefined) request.budget.maxMemoryBytes = maxMemoryBytes;
   if (progressIntervalMs !== undefined) request.progressIntervalMs = progressIntervalMs;
   return request;
+}
+
+// True if the search behind this Summary stopped at its node or memory
+// budget: its solutions are valid, but more may exist.
+function stoppedOnBudget(summary) {
+  return summary.stopReason === 'STOP_REASON_NODE_LIMIT' ||
+      summary.stopReason === 'STOP_REASON_MEMORY_LIMIT';
 }
 
 // The name of a table with the given alphabet from ListTables' tables:
@@ -119,4 +143,6 @@ class PlannerClient {
   }
 }
 
-module.exports = { PlannerClient, eval1Room, copsRequest, pickTable, grpc, PROTO_DIR };
+module.exports = {
+  PlannerClient, eval1Room, copsRequest, pickTable, stoppedOnBudget, grpc, PROTO_DIR,
+};

@@ -5,8 +5,10 @@ from a kplan-server and prints each solution as it arrives.
     PYTHONPATH=STUBS_DIR:client/python /usr/bin/python3 \\
         client/python/cops_example.py --server=127.0.0.1:50051
 
-Exit status: 0 when the search ended normally, 1 on an RPC error (the
-status and the server's message go to stderr), 2 on bad usage.
+Exit status: 0 when the search ended normally, also when it stopped at its
+node budget (--max_nodes; a note on stderr says so, the solutions printed
+are valid), 1 on an RPC error (the status and the server's message go to
+stderr), 2 on bad usage.
 """
 
 import argparse
@@ -32,13 +34,19 @@ def main(argv=None):
     parser.add_argument("--k", type=int, default=10,
                         help="sequences to ask for")
     parser.add_argument("--mode", default="paper", choices=("paper", "exact"))
+    parser.add_argument("--max_nodes", type=int, default=None,
+                        help="node expansion budget (default: the server's "
+                             "cap)")
     parser.add_argument("--timeout", type=float, default=60.0,
                         help="deadline of the call, seconds")
     args = parser.parse_args(argv)
 
+    # The names are printed with each solution as it arrives, before the
+    # summary that has them once: ask for them in every solution.
     request = kplan_client.cops_request(
         kplan_client.eval1_room(args.size, args.actions), args.table,
-        k=args.k, mode=args.mode)
+        k=args.k, mode=args.mode, max_nodes=args.max_nodes,
+        include_action_names=True)
     start = time.monotonic()
     with kplan_client.PlannerClient(args.server) as client:
         try:
@@ -61,6 +69,15 @@ def main(argv=None):
                               event.optimal_reward, event.progress.solutions,
                               event.progress.nodes_expanded,
                               event.progress.elapsed_seconds * 1e3))
+                    if kplan_client.stopped_on_budget(event):
+                        sys.stdout.flush()
+                        print("cops: note: the search stopped at its budget "
+                              "(%s); the %d solutions are valid, more may "
+                              "exist" % (
+                                  planning_pb2.StopReason.Name(
+                                      event.stop_reason),
+                                  event.progress.solutions),
+                              file=sys.stderr)
                 sys.stdout.flush()
         except grpc.RpcError as e:
             print("cops: %s: %s" % (e.code().name, e.details()),

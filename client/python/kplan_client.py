@@ -12,6 +12,13 @@ README.md. The stubs are imported as the package ``kplan.v1``.
             ...
         stream.cancel()                 # from any thread, at any time
 
+A stream that stops on its node or memory budget ends normally (status OK):
+the loop ends after the summary, whose stop_reason says which budget
+(stopped_on_budget(summary) is true); the solutions sent are valid. Action
+names come once, in summary.action_names (index = action), unless the
+request sets include_action_names (cops_request(..., include_action_names=
+True)), which repeats them in every solution.
+
 A PlannerClient owns one channel; it may be shared by threads (gRPC
 channels and stubs are thread-safe). A CopsStream is read by one thread;
 cancel() may be called from any thread.
@@ -33,7 +40,7 @@ except ImportError as e:  # pragma: no cover - a set-up error, not a bug
 
 __all__ = [
     "PlannerClient", "CopsStream", "eval1_room", "cops_request",
-    "pick_table", "automaton_pb2", "complexity_pb2", "planner_pb2",
+    "pick_table", "stopped_on_budget", "automaton_pb2", "complexity_pb2", "planner_pb2",
     "planning_pb2",
 ]
 
@@ -62,21 +69,39 @@ def eval1_room(size=10, actions=4):
 
 
 def cops_request(automaton, table, k=10, mode="paper",
-                 progress_interval_ms=None):
+                 progress_interval_ms=None, max_nodes=None,
+                 max_memory_bytes=None, include_action_names=False):
     """A CopsRequest for the k simplest optimal sequences under BDM with the
     named CTM table (the server's defaults: recursive partition, block 12,
-    min length 2). mode is "paper" (Algorithm 1) or "exact"."""
+    min length 2). mode is "paper" (Algorithm 1) or "exact". max_nodes and
+    max_memory_bytes bound the search (unset: the server's caps); a search
+    that reaches one stops there and the stream still ends normally.
+    include_action_names repeats the action names in every solution (they
+    are in the summary once)."""
     if mode not in _COPS_MODES:
         raise ValueError("mode must be paper or exact, got %r" % mode)
+    budget = planning_pb2.SearchBudget(max_results=k)
+    if max_nodes is not None:
+        budget.max_nodes = max_nodes
+    if max_memory_bytes is not None:
+        budget.max_memory_bytes = max_memory_bytes
     request = planning_pb2.CopsRequest(
         automaton=automaton,
         estimator=complexity_pb2.Estimator(
             kind=complexity_pb2.ESTIMATOR_KIND_BDM, table=table),
         mode=_COPS_MODES[mode],
-        budget=planning_pb2.SearchBudget(max_results=k))
+        budget=budget,
+        include_action_names=include_action_names)
     if progress_interval_ms is not None:
         request.progress_interval_ms = progress_interval_ms
     return request
+
+
+def stopped_on_budget(summary):
+    """True if the search behind this Summary stopped at its node or memory
+    budget: its solutions are valid, but more may exist."""
+    return summary.stop_reason in (planning_pb2.STOP_REASON_NODE_LIMIT,
+                                   planning_pb2.STOP_REASON_MEMORY_LIMIT)
 
 
 def pick_table(tables, alphabet, preferred=None):
@@ -93,8 +118,10 @@ class CopsStream:
     """The events of one Cops call, as (kind, message) pairs: ("solution",
     Solution), ("progress", Progress) and, last, ("summary", Summary).
     Iterating raises grpc.RpcError when the call fails (e.g.
-    INVALID_ARGUMENT, RESOURCE_EXHAUSTED after the results sent, or
-    CANCELLED after cancel())."""
+    INVALID_ARGUMENT, RESOURCE_EXHAUSTED when the server refuses the search,
+    DEADLINE_EXCEEDED, or CANCELLED after cancel()). A search that stops on
+    its node or memory budget is not a failure: iteration ends after the
+    summary (see stopped_on_budget)."""
 
     def __init__(self, call):
         self._call = call

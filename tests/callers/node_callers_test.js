@@ -186,9 +186,11 @@ test('streams COPS on the small room', async ({ client, table }) => {
   assert.equal(summary.optimalReward, 1);
   assert.deepEqual(solutions.map((s) => s.rank), [1, 2, 3, 4, 5]);
   assert.equal(new Set(solutions.map((s) => s.digits)).size, k);
+  // The names come once, in the summary (not asked for per solution).
+  assert.deepEqual(summary.actionNames, ['right', 'down', 'left', 'up']);
   for (const s of solutions) {
     assert.equal(s.actions.length, horizon + 1);
-    assert.equal(s.actionNames.length, horizon + 1);
+    assert.equal(s.actionNames.length, 0);
     assert.equal(s.digits, s.actions.join(''));
     assert.equal(s.states.length, horizon + 2);
     assert.deepEqual(s.cells[0], { x: 1, y: 1 });
@@ -205,6 +207,37 @@ test('streams COPS on the small room', async ({ client, table }) => {
     assert.ok(Math.abs(s.complexity - value) <= 1e-9 * Math.abs(value),
         `${s.digits}: ${s.complexity} vs ${value}`);
   });
+});
+
+test('action names in every solution when asked', async ({ client, table }) => {
+  const events = await collect(client.cops(
+      kc.copsRequest(kc.eval1Room(10, 4), table, { k: 3, includeActionNames: true }), 60));
+  const summary = events.at(-1).summary;
+  const solutions = events.filter((e) => e.event === 'solution').map((e) => e.solution);
+  assert.equal(solutions.length, 3);
+  for (const s of solutions) {
+    assert.deepEqual(s.actionNames, s.actions.map((a) => summary.actionNames[a]));
+  }
+});
+
+test('a node-budget stop ends normally', async ({ client, table }) => {
+  // EVAL1(12) has C(22,11) optimal sequences; exact mode finds its first
+  // within a few hundred expansions, and the node budget stops the search
+  // long before k. The stream still ends without an error.
+  const events = await collect(client.cops(kc.copsRequest(kc.eval1Room(12, 4), table,
+      { k: 100000, mode: 'exact', maxNodes: 5000 }), 60));
+  assert.equal(events.at(-1).event, 'summary');
+  const summary = events.at(-1).summary;
+  const solutions = events.filter((e) => e.event === 'solution').map((e) => e.solution);
+  assert.equal(summary.stopReason, 'STOP_REASON_NODE_LIMIT');
+  assert.ok(kc.stoppedOnBudget(summary));
+  assert.ok(solutions.length >= 1);
+  assert.equal(summary.progress.solutions, solutions.length);
+  assert.deepEqual(solutions.map((s) => s.rank), solutions.map((_, i) => i + 1));
+  for (const s of solutions) {
+    assert.equal(s.actions.length, 22);
+    assert.ok(Math.abs(s.reward - summary.optimalReward) < 1e-9, `reward ${s.reward}`);
+  }
 });
 
 test('exact mode is sorted by complexity', async ({ client, table }) => {
@@ -254,6 +287,17 @@ test('the example prints solutions as they arrive', async ({ table, server }) =>
   assert.deepEqual(lines.filter((l) => l.startsWith('#')).map((l) => l.split(' ')[0]),
       ['#1', '#2', '#3']);
   assert.ok(lines.at(-1).startsWith('summary: STOP_REASON_FOUND_K'), stdout);
+});
+
+test('the example exits 0 on a budget stop', async ({ table, server }) => {
+  const run = spawnSync(process.execPath, [path.join(args.client, 'cops_example.js'),
+    `--server=${server.address}`, `--table=${table}`, '--size=12', '--mode=exact',
+    '--k=100000', '--max_nodes=5000'], { encoding: 'utf8', timeout: 120000 });
+  assert.equal(run.status, 0, run.stderr);
+  const lines = run.stdout.trim().split('\n');
+  assert.ok(lines.some((l) => l.startsWith('#1 ')), run.stdout);
+  assert.ok(lines.at(-1).startsWith('summary: STOP_REASON_NODE_LIMIT'), run.stdout);
+  assert.match(run.stderr, /stopped at its budget/);
 });
 
 async function main() {

@@ -152,9 +152,12 @@ class PythonCallerTest(unittest.TestCase):
         self.assertEqual(summary.optimal_reward, 1.0)
         self.assertEqual([s.rank for s in solutions], list(range(1, k + 1)))
         self.assertEqual(len({s.digits for s in solutions}), k)
+        # The names come once, in the summary (not asked for per solution).
+        self.assertEqual(list(summary.action_names),
+                         ["right", "down", "left", "up"])
         for s in solutions:
             self.assertEqual(len(s.actions), horizon + 1)
-            self.assertEqual(len(s.action_names), horizon + 1)
+            self.assertEqual(len(s.action_names), 0)
             self.assertEqual(s.digits, "".join(str(a) for a in s.actions))
             self.assertEqual(len(s.states), horizon + 2)
             self.assertEqual((s.cells[0].x, s.cells[0].y), (1, 1))
@@ -172,6 +175,42 @@ class PythonCallerTest(unittest.TestCase):
         for s, r in zip(solutions, estimate.results):
             self.assertTrue(math.isclose(s.complexity, r.value, rel_tol=1e-9),
                             (s.digits, s.complexity, r.value))
+
+    def test_action_names_in_every_solution_when_asked(self):
+        request = kplan_client.cops_request(
+            kplan_client.eval1_room(10, actions=4), TABLE, k=3,
+            include_action_names=True)
+        events = collect(self.client.cops(request, timeout=60))
+        summary = events[-1][1]
+        solutions = [e for kind, e in events if kind == "solution"]
+        self.assertEqual(len(solutions), 3)
+        for s in solutions:
+            self.assertEqual(list(s.action_names),
+                             [summary.action_names[a] for a in s.actions])
+
+    def test_node_budget_stop_ends_normally(self):
+        # EVAL1(12) has C(22,11) optimal sequences; exact mode finds its
+        # first within a few hundred expansions, and the node budget stops
+        # the search long before k. The stream still ends without an error.
+        request = kplan_client.cops_request(
+            kplan_client.eval1_room(12, actions=4), TABLE, k=100000,
+            mode="exact", max_nodes=5000)
+        events = collect(self.client.cops(request, timeout=60))
+        kinds = [kind for kind, _ in events]
+        self.assertEqual(kinds[-1], "summary")
+        summary = events[-1][1]
+        solutions = [e for kind, e in events if kind == "solution"]
+        pb = kplan_client.planning_pb2
+        self.assertEqual(pb.StopReason.Name(summary.stop_reason),
+                         "STOP_REASON_NODE_LIMIT")
+        self.assertTrue(kplan_client.stopped_on_budget(summary))
+        self.assertGreaterEqual(len(solutions), 1)
+        self.assertEqual(summary.progress.solutions, len(solutions))
+        self.assertEqual([s.rank for s in solutions],
+                         list(range(1, len(solutions) + 1)))
+        for s in solutions:
+            self.assertEqual(len(s.actions), 22)
+            self.assertTrue(math.isclose(s.reward, summary.optimal_reward))
 
     def test_exact_mode_is_sorted_by_complexity(self):
         request = kplan_client.cops_request(
@@ -230,6 +269,22 @@ class PythonCallerTest(unittest.TestCase):
         self.assertEqual(ranks, ["#1", "#2", "#3"])
         self.assertTrue(lines[-1].startswith("summary: STOP_REASON_FOUND_K"),
                         run.stdout)
+
+    def test_example_exits_zero_on_a_budget_stop(self):
+        env = dict(os.environ, PYTHONPATH=os.pathsep.join(
+            [ARGS.stubs, ARGS.client]))
+        run = subprocess.run(
+            [sys.executable, os.path.join(ARGS.client, "cops_example.py"),
+             "--server=" + SERVER.address, "--table=" + TABLE, "--size=12",
+             "--mode=exact", "--k=100000", "--max_nodes=5000"],
+            env=env, capture_output=True, text=True, timeout=120)
+        self.assertEqual(run.returncode, 0, run.stderr)
+        lines = run.stdout.splitlines()
+        self.assertTrue(any(l.startswith("#1 ") for l in lines), run.stdout)
+        self.assertTrue(
+            lines[-1].startswith("summary: STOP_REASON_NODE_LIMIT"),
+            run.stdout)
+        self.assertIn("stopped at its budget", run.stderr)
 
 
 def main():

@@ -141,6 +141,64 @@ TEST_F(CliTest, CopsStreamsTextAndJsonLines) {
   std::remove(svg.c_str());
 }
 
+// A search that stops at its node budget has ended normally: the sequences
+// are printed, a note on stderr names the budget, and the exit status is 0.
+TEST_F(CliTest, BudgetStopPrintsTheResultsAndANoteAndExitsZero) {
+  const std::string room =
+      " --preset=eval1 --grid=12 --actions=4 --table=syn-b4 --block=8 "
+      "--k=100000 --max_nodes=200000";
+  Result text = RunCli(Server() + " cops" + room);
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_THAT(text.out, HasSubstr("#1 "));
+  EXPECT_THAT(text.out, HasSubstr("stopped: NODE_LIMIT after "));
+  EXPECT_THAT(text.err, HasSubstr("node budget"));
+  EXPECT_THAT(text.err, HasSubstr("--max_nodes"));
+  EXPECT_THAT(text.err, HasSubstr("which are valid results"));
+  EXPECT_THAT(text.err, ::testing::Not(HasSubstr("RESOURCE_EXHAUSTED")));
+
+  Result jsonl = RunCli(Server() + " cops --format=jsonl" + room);
+  ASSERT_EQ(jsonl.exit_code, 0) << jsonl.err;
+  std::vector<std::string> lines =
+      absl::StrSplit(jsonl.out, '\n', absl::SkipEmpty());
+  ASSERT_GE(lines.size(), 2u);
+  EXPECT_THAT(lines[0], HasSubstr("{\"rank\":1,"));
+  EXPECT_THAT(lines.back(), HasSubstr("\"stop_reason\":\"NODE_LIMIT\""));
+  EXPECT_THAT(jsonl.err, HasSubstr("node budget"));
+
+  Result memory = RunCli(Server() +
+                         " cops --preset=eval1 --grid=12 --actions=4 "
+                         "--table=syn-b4 --block=8 --k=100000 "
+                         "--max_memory_bytes=16777216");
+  ASSERT_EQ(memory.exit_code, 0) << memory.err;
+  EXPECT_THAT(memory.out, HasSubstr("stopped: MEMORY_LIMIT after "));
+  EXPECT_THAT(memory.err, HasSubstr("memory budget"));
+  EXPECT_THAT(memory.err, HasSubstr("--max_memory_bytes"));
+}
+
+// Solutions are printed with their action names in jsonl (the CLI asks for
+// them), and the summary line carries the automaton's names once.
+TEST_F(CliTest, JsonLinesCarryActionNames) {
+  Result r = RunCli(Server() +
+                    " plan --format=jsonl --preset=eval1 --grid=5 --actions=4 "
+                    "--table=syn-b4 --block=8 --beta=0.02 --k=2");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::vector<std::string> lines =
+      absl::StrSplit(r.out, '\n', absl::SkipEmpty());
+  ASSERT_EQ(lines.size(), 3u);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_THAT(lines[i],
+                ::testing::ContainsRegex("\"actions\":\\[\"(right|down)\""));
+  }
+  EXPECT_THAT(lines[2], HasSubstr("\"action_names\":[\"right\",\"down\","
+                                  "\"left\",\"up\"]"));
+}
+
+TEST_F(CliTest, HelpDocumentsTheExitStatus) {
+  Result r = RunCli("--help");
+  EXPECT_THAT(r.out + r.err, HasSubstr("Exit status: 0 on success"));
+  EXPECT_THAT(r.out + r.err, HasSubstr("node or memory budget"));
+}
+
 TEST_F(CliTest, InvalidSpecIsReportedWithTheField) {
   Result r = RunCli(Server() +
                     " cops --preset=eval1 --grid=5 --actions=4 --table=syn-b4 "

@@ -232,8 +232,9 @@ TEST(FaultTest, IdleSearchMemoryGoesBackToTheSystem) {
   while (reader->Read(&event)) {
     if (event.has_summary()) arena = event.summary().progress().memory_bytes();
   }
-  EXPECT_EQ(reader->Finish().error_code(),
-            grpc::StatusCode::RESOURCE_EXHAUSTED);
+  // A budget stop is a normal end of the stream.
+  const grpc::Status status = reader->Finish();
+  EXPECT_TRUE(status.ok()) << status.error_message();
   ASSERT_GE(arena, 64 * kMiB);
   // The gauge shows what the pool keeps (until the next release empties it).
   const double kept = Metric(server, "kplan_arena_pool_bytes");
@@ -510,8 +511,9 @@ TEST_F(FaultCapsTest, UnsetMemoryBudgetTakesTheCapAndStopsTheSearch) {
   const v1::CopsRequest r = BigCops(30, 100000, 20);
   v1::Summary summary;
   const grpc::Status s = Run(r, &summary);
-  EXPECT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
-  EXPECT_THAT(s.error_message(), HasSubstr("budget.max_memory_bytes"));
+  // The cap is the search's budget: running out of it ends the stream OK,
+  // and the Summary says which budget stopped it.
+  EXPECT_TRUE(s.ok()) << s.error_code() << " " << s.error_message();
   EXPECT_EQ(summary.stop_reason(), v1::STOP_REASON_MEMORY_LIMIT);
   EXPECT_LE(summary.progress().memory_bytes(), 64 * kMiB);
   if (!kSanitized) {

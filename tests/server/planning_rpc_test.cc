@@ -209,7 +209,26 @@ TEST_F(PlanningRpcTest, DeadlineStopsTheSearch) {
   EXPECT_LT(run.solutions.size(), 100000u);
 }
 
-TEST_F(PlanningRpcTest, NodeBudgetEndsWithResourceExhaustedAfterResults) {
+// The solutions a budget-stopped stream sent are whole, ranked results.
+void ExpectIntactSolutions(const CopsRun& run, int actions) {
+  std::set<std::string> distinct;
+  for (size_t i = 0; i < run.solutions.size(); ++i) {
+    const v1::Solution& s = run.solutions[i];
+    EXPECT_EQ(s.rank(), static_cast<int64_t>(i) + 1);
+    EXPECT_EQ(s.actions_size(), actions);
+    EXPECT_EQ(s.digits().size(), static_cast<size_t>(actions));
+    EXPECT_EQ(s.states_size(), actions + 1);
+    EXPECT_EQ(s.reward(), run.summary.optimal_reward());
+    distinct.insert(s.digits());
+  }
+  EXPECT_EQ(distinct.size(), run.solutions.size());
+  EXPECT_EQ(run.summary.progress().solutions(),
+            static_cast<int64_t>(run.solutions.size()));
+}
+
+// An anytime search that stops on its node budget has ended normally: the
+// call is OK, the Summary names the budget, and the solutions stand.
+TEST_F(PlanningRpcTest, NodeBudgetStopEndsOkAfterTheSolutions) {
   v1::CopsRequest request;
   *request.mutable_automaton() = Room(12);
   *request.mutable_estimator() = Bdm();
@@ -217,13 +236,119 @@ TEST_F(PlanningRpcTest, NodeBudgetEndsWithResourceExhaustedAfterResults) {
   request.mutable_budget()->set_max_nodes(200000);
   request.set_progress_interval_ms(10);
   CopsRun run = Cops(request);
-  EXPECT_EQ(run.status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
-  EXPECT_THAT(run.status.error_message(), HasSubstr("budget.max_nodes"));
-  EXPECT_FALSE(run.solutions.empty());
+  ASSERT_TRUE(run.status.ok())
+      << run.status.error_code() << " " << run.status.error_message();
+  ASSERT_GE(run.solutions.size(), 1u);
+  EXPECT_LT(run.solutions.size(), 100000u);
+  EXPECT_EQ(run.summaries, 1);
+  EXPECT_TRUE(run.summary_last);
   EXPECT_EQ(run.summary.stop_reason(), v1::STOP_REASON_NODE_LIMIT);
+  EXPECT_GE(run.summary.progress().nodes_expanded(), 200000);
   EXPECT_LE(run.summary.progress().nodes_expanded(), 200000 + 1024);
-  EXPECT_EQ(run.summary.progress().solutions(),
-            static_cast<int64_t>(run.solutions.size()));
+  ExpectIntactSolutions(run, 22);  // T = 2(12-1)-1 = 21
+}
+
+TEST_F(PlanningRpcTest, MemoryBudgetStopEndsOkAfterTheSolutions) {
+  constexpr int64_t kBudget = int64_t{16} << 20;
+  v1::CopsRequest request;
+  *request.mutable_automaton() = Room(12);
+  *request.mutable_estimator() = Bdm();
+  request.mutable_budget()->set_max_results(100000);
+  request.mutable_budget()->set_max_memory_bytes(kBudget);
+  request.set_progress_interval_ms(10);
+  CopsRun run = Cops(request);
+  ASSERT_TRUE(run.status.ok())
+      << run.status.error_code() << " " << run.status.error_message();
+  ASSERT_GE(run.solutions.size(), 1u);
+  EXPECT_EQ(run.summaries, 1);
+  EXPECT_TRUE(run.summary_last);
+  EXPECT_EQ(run.summary.stop_reason(), v1::STOP_REASON_MEMORY_LIMIT);
+  EXPECT_LE(run.summary.progress().memory_bytes(), kBudget);
+  ExpectIntactSolutions(run, 22);
+}
+
+// Plan stops on its budget the same way.
+TEST_F(PlanningRpcTest, PlanNodeBudgetStopEndsOk) {
+  v1::PlanRequest request;
+  *request.mutable_automaton() = Room(8);
+  *request.mutable_estimator() = Bdm();
+  request.set_beta(0.02);
+  request.mutable_budget()->set_max_results(100000);
+  request.mutable_budget()->set_max_nodes(20000);
+  grpc::ClientContext context;
+  auto reader = server_->stub().Plan(&context, request);
+  v1::PlanResponse event;
+  v1::Summary summary;
+  int64_t solutions = 0;
+  while (reader->Read(&event)) {
+    if (event.has_solution()) ++solutions;
+    if (event.has_summary()) summary = event.summary();
+  }
+  const grpc::Status status = reader->Finish();
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  EXPECT_EQ(summary.stop_reason(), v1::STOP_REASON_NODE_LIMIT);
+  EXPECT_EQ(summary.progress().solutions(), solutions);
+}
+
+// The names come once, in the Summary, unless the request asks for them in
+// every solution.
+TEST_F(PlanningRpcTest, ActionNamesAreInTheSummaryOnceUnlessAsked) {
+  v1::CopsRequest request;
+  *request.mutable_automaton() = Room(6);
+  *request.mutable_estimator() = Bdm();
+  request.mutable_budget()->set_max_results(5);
+  CopsRun plain = Cops(request);
+  ASSERT_TRUE(plain.status.ok()) << plain.status.error_message();
+  ASSERT_EQ(plain.solutions.size(), 5u);
+  EXPECT_THAT(plain.summary.action_names(),
+              ::testing::ElementsAre("right", "down", "left", "up"));
+  for (const v1::Solution& s : plain.solutions) {
+    EXPECT_EQ(s.action_names_size(), 0);
+    EXPECT_EQ(s.actions_size(), 10);
+  }
+
+  request.set_include_action_names(true);
+  CopsRun named = Cops(request);
+  ASSERT_TRUE(named.status.ok()) << named.status.error_message();
+  ASSERT_EQ(named.solutions.size(), 5u);
+  EXPECT_THAT(named.summary.action_names(),
+              ::testing::ElementsAre("right", "down", "left", "up"));
+  for (const v1::Solution& s : named.solutions) {
+    ASSERT_EQ(s.action_names_size(), s.actions_size());
+    for (int t = 0; t < s.actions_size(); ++t) {
+      EXPECT_EQ(s.action_names(t), named.summary.action_names(s.actions(t)));
+    }
+  }
+  // Only the names differ.
+  for (size_t i = 0; i < plain.solutions.size(); ++i) {
+    EXPECT_EQ(plain.solutions[i].digits(), named.solutions[i].digits());
+  }
+}
+
+TEST_F(PlanningRpcTest, PlanSendsActionNamesInTheSummary) {
+  v1::PlanRequest request;
+  *request.mutable_automaton() = Room(5);
+  *request.mutable_estimator() = Bdm();
+  request.set_beta(0.02);
+  request.mutable_budget()->set_max_results(3);
+  for (bool include : {false, true}) {
+    request.set_include_action_names(include);
+    grpc::ClientContext context;
+    auto reader = server_->stub().Plan(&context, request);
+    v1::PlanResponse event;
+    std::vector<v1::Solution> found;
+    v1::Summary summary;
+    while (reader->Read(&event)) {
+      if (event.has_solution()) found.push_back(event.solution());
+      if (event.has_summary()) summary = event.summary();
+    }
+    ASSERT_TRUE(reader->Finish().ok());
+    ASSERT_EQ(found.size(), 3u);
+    EXPECT_EQ(summary.action_names_size(), 4);
+    for (const v1::Solution& s : found) {
+      EXPECT_EQ(s.action_names_size(), include ? s.actions_size() : 0);
+    }
+  }
 }
 
 TEST_F(PlanningRpcTest, PlanOrdersByObjective) {
