@@ -6,11 +6,14 @@
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "absl/time/time.h"
+#include "core/budget/work_budget.h"
 #include "core/complexity/symbols.h"
 #include "core/util/quote.h"
 #include "server/estimator_mapping.h"
 #include "server/planning_handlers.h"
 #include "server/request_log.h"
+#include "server/request_sizes.h"
 #include "server/table_info.h"
 
 namespace kplan::server {
@@ -26,7 +29,7 @@ PlannerService::PlannerService(const CtmTableSet* tables, ServerLimits limits,
     : state_(tables, limits, caches, metrics) {}
 
 grpc::Status PlannerService::Estimate(
-    const v1::EstimateComplexityRequest& request,
+    grpc::ServerContext* context, const v1::EstimateComplexityRequest& request,
     v1::EstimateComplexityResponse* response) const {
   const int n = request.sequences_size();
   if (n == 0) {
@@ -46,10 +49,29 @@ grpc::Status PlannerService::Estimate(
     return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
                         "include_blocks needs a BDM estimator, got LZ76");
   }
+  // Each result is a double; each block term its block's digits, a count
+  // and a double (at most one term per symbol).
+  int64_t response_bytes = 64 + int64_t{n} * 12;
+  if (request.include_blocks()) {
+    for (const std::string& digits : request.sequences()) {
+      response_bytes += static_cast<int64_t>(digits.size()) *
+                        (24 + resolved->bdm->config().block);
+    }
+  }
+  if (absl::Status s =
+          CheckResponseBytes(response_bytes, state_.limits, "the response",
+                             "the sequences or leave include_blocks unset");
+      !s.ok()) {
+    return ToGrpc(s);
+  }
+  WorkBudget budget(
+      WorkLimits{.deadline = absl::FromChrono(context->deadline())}, nullptr,
+      [context] { return context->IsCancelled(); });
   const int alphabet = resolved->estimator->alphabet();
   std::vector<BdmTerm> terms;
   std::vector<Symbol> symbols;
   for (int i = 0; i < n; ++i) {
+    if (absl::Status s = budget.Check(); !s.ok()) return ToGrpc(s);
     const std::string& digits = request.sequences(i);
     if (digits.empty()) {
       return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
@@ -102,7 +124,7 @@ grpc::Status PlannerService::EstimateComplexity(
   if (!request->estimator().table().empty()) {
     log.Add("table", request->estimator().table());
   }
-  grpc::Status status = Estimate(*request, response);
+  grpc::Status status = Estimate(context, *request, response);
   if (!status.ok()) response->Clear();
   return log.Finish(status);
 }

@@ -52,7 +52,9 @@ class PlannerService final : public v1::Planner::Service {
   const ServerState& state() const { return state_; }
 
  private:
-  grpc::Status Estimate(const v1::EstimateComplexityRequest& request,
+  // Polls the call's deadline and cancellation between sequences.
+  grpc::Status Estimate(grpc::ServerContext* context,
+                        const v1::EstimateComplexityRequest& request,
                         v1::EstimateComplexityResponse* response) const;
 
   ServerState state_;

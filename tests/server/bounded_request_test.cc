@@ -237,6 +237,25 @@ TEST(BoundedRequestTest, ResponsesAreBoundedBeforeWork) {
             named.result.plans(0).actions_size());
 }
 
+TEST(BoundedRequestTest, ComplexityBlocksAreBoundedBeforeWork) {
+  testing::TestServer server({"--max_response_bytes=4096"});
+  ASSERT_TRUE(server.ok());
+  v1::EstimateComplexityRequest request;
+  *request.mutable_estimator() = B4();
+  request.add_sequences(std::string(2000, '1'));
+  request.set_include_blocks(true);
+  v1::EstimateComplexityResponse response;
+  grpc::ClientContext context;
+  grpc::Status status =
+      server.stub().EstimateComplexity(&context, request, &response);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(status.error_message(), HasSubstr("include_blocks"));
+  request.set_include_blocks(false);
+  grpc::ClientContext plain;
+  EXPECT_TRUE(
+      server.stub().EstimateComplexity(&plain, request, &response).ok());
+}
+
 // Finding 5: stage_length 14..16 passed the 1..16 check and cost seconds and
 // hundreds of MB before failing; and a busy server answered invalid
 // requests with "busy".
