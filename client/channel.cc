@@ -1,13 +1,31 @@
 #include "client/channel.h"
 
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
 
 #include "absl/flags/flag.h"
 #include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "absl/strings/str_cat.h"
 
 ABSL_FLAG(std::string, server, "localhost:50051", "kplan-server address");
 ABSL_FLAG(int, timeout_ms, 30000, "Deadline of each RPC, in milliseconds");
+ABSL_FLAG(std::string, tls_ca_file, "",
+          "PEM CA certificates to verify the server with; turns TLS on "
+          "(any --tls_* flag does; without this one, the system's roots)");
+ABSL_FLAG(std::string, tls_cert_file, "",
+          "PEM client certificate chain, for servers that require one "
+          "(mutual TLS); with --tls_key_file");
+ABSL_FLAG(std::string, tls_key_file, "",
+          "PEM private key of --tls_cert_file (unencrypted)");
+ABSL_FLAG(std::string, tls_server_name, "",
+          "Name to check the server's certificate against instead of the "
+          "host of --server (e.g. when connecting by IP address)");
 
 namespace kplan::client {
 namespace {
@@ -17,11 +35,66 @@ std::string CodeName(grpc::StatusCode code) {
   return absl::StatusCodeToString(static_cast<absl::StatusCode>(code));
 }
 
+absl::StatusOr<std::string> ReadFile(const char* flag,
+                                     const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    return absl::NotFoundError(
+        absl::StrCat("--", flag, "=", path,
+                     ": cannot read the file: ", std::strerror(errno)));
+  }
+  std::stringstream text;
+  text << in.rdbuf();
+  if (text.str().find("-----BEGIN ") == std::string::npos) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--", flag, "=", path, ": not a PEM file"));
+  }
+  return text.str();
+}
+
+absl::StatusOr<std::shared_ptr<grpc::Channel>> TryMakeChannel() {
+  const std::string ca_file = absl::GetFlag(FLAGS_tls_ca_file);
+  const std::string cert_file = absl::GetFlag(FLAGS_tls_cert_file);
+  const std::string key_file = absl::GetFlag(FLAGS_tls_key_file);
+  const std::string server_name = absl::GetFlag(FLAGS_tls_server_name);
+  if (ca_file.empty() && cert_file.empty() && key_file.empty() &&
+      server_name.empty()) {
+    return grpc::CreateChannel(absl::GetFlag(FLAGS_server),
+                               grpc::InsecureChannelCredentials());
+  }
+  if (cert_file.empty() != key_file.empty()) {
+    return absl::InvalidArgumentError(
+        "--tls_cert_file and --tls_key_file go together (both or neither)");
+  }
+  grpc::SslCredentialsOptions options;
+  if (!ca_file.empty()) {
+    absl::StatusOr<std::string> ca = ReadFile("tls_ca_file", ca_file);
+    if (!ca.ok()) return ca.status();
+    options.pem_root_certs = *std::move(ca);
+  }
+  if (!cert_file.empty()) {
+    absl::StatusOr<std::string> cert = ReadFile("tls_cert_file", cert_file);
+    if (!cert.ok()) return cert.status();
+    absl::StatusOr<std::string> key = ReadFile("tls_key_file", key_file);
+    if (!key.ok()) return key.status();
+    options.pem_cert_chain = *std::move(cert);
+    options.pem_private_key = *std::move(key);
+  }
+  grpc::ChannelArguments args;
+  if (!server_name.empty()) args.SetSslTargetNameOverride(server_name);
+  return grpc::CreateCustomChannel(absl::GetFlag(FLAGS_server),
+                                   grpc::SslCredentials(options), args);
+}
+
 }  // namespace
 
 std::shared_ptr<grpc::Channel> MakeChannel() {
-  return grpc::CreateChannel(absl::GetFlag(FLAGS_server),
-                             grpc::InsecureChannelCredentials());
+  absl::StatusOr<std::shared_ptr<grpc::Channel>> channel = TryMakeChannel();
+  if (!channel.ok()) {
+    UsageError(std::string(channel.status().message()));
+    std::exit(kExitUsage);
+  }
+  return *std::move(channel);
 }
 
 void SetDeadline(grpc::ClientContext& context) {

@@ -11,6 +11,10 @@
 
 ABSL_DECLARE_FLAG(std::string, server);
 ABSL_DECLARE_FLAG(int, timeout_ms);
+ABSL_DECLARE_FLAG(std::string, tls_ca_file);
+ABSL_DECLARE_FLAG(std::string, tls_cert_file);
+ABSL_DECLARE_FLAG(std::string, tls_key_file);
+ABSL_DECLARE_FLAG(std::string, tls_server_name);
 
 namespace kplan::client {
 
@@ -19,7 +23,10 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;
 inline constexpr int kExitUsage = 2;
 
-// A channel to --server.
+// A channel to --server: plaintext, or TLS when a --tls_* flag is given
+// (verifying the server with --tls_ca_file, presenting --tls_cert_file).
+// A TLS file that cannot be read is bad usage: prints why and exits
+// kExitUsage.
 std::shared_ptr<grpc::Channel> MakeChannel();
 // Sets the --timeout_ms deadline on `context`.
 void SetDeadline(grpc::ClientContext& context);

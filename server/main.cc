@@ -1,13 +1,27 @@
 // kplan-server: serves kplan.v1.Planner, grpc.health.v1 and server
-// reflection. CTM tables are loaded once at start and shared read-only by all
-// requests. SIGTERM/SIGINT: health turns NOT_SERVING, in-flight RPCs get
-// --drain_seconds to finish, then the server exits 0.
+// reflection, over TLS when given a certificate (mutual TLS with a client
+// CA), else plaintext. CTM tables are loaded once at start and shared
+// read-only by all requests. SIGTERM/SIGINT: health turns NOT_SERVING,
+// in-flight RPCs get --drain_seconds to finish, then those still running are
+// cancelled and the server exits 0; a watchdog ends the process if it has
+// not exited --drain_seconds + 2 s after the signal (exit 1 if a call was
+// still running).
 #include <malloc.h>
+#include <netdb.h>
 #include <pthread.h>
 #include <signal.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
+#include <atomic>
+#include <cerrno>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <utility>
@@ -16,14 +30,18 @@
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
+#include "absl/status/statusor.h"
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "absl/synchronization/notification.h"
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
 #include "core/complexity/ctm_table_set.h"
 #include "grpcpp/ext/proto_server_reflection_plugin.h"
 #include "grpcpp/grpcpp.h"
 #include "grpcpp/health_check_service_interface.h"
+#include "server/memory_defaults.h"
 #include "server/metrics.h"
 #include "server/planner_service.h"
 #include "server/server_limits.h"
@@ -45,8 +63,17 @@ ABSL_FLAG(int64_t, max_automaton_size, int64_t{1} << 26,
 ABSL_FLAG(int64_t, max_results, 100000, "Cap on sequences per search");
 ABSL_FLAG(int64_t, max_nodes, int64_t{1} << 30,
           "Cap on node expansions per search");
-ABSL_FLAG(int64_t, max_memory_bytes, int64_t{4} << 30,
-          "Cap on search memory per request, in bytes");
+ABSL_FLAG(int64_t, max_memory_bytes, 0,
+          "Cap on search memory per request, in bytes (0: what is left of "
+          "--max_server_memory_bytes after the caches and pool, shared by "
+          "--max_concurrent_searches, at most 4 GiB)");
+ABSL_FLAG(int64_t, max_server_memory_bytes, 0,
+          "Bound on the whole server: running requests' memory budgets plus "
+          "the caches and the chunk pool; a request that does not fit is "
+          "refused (0: 3/4 of the cgroup limit or of the machine's memory)");
+ABSL_FLAG(int64_t, max_response_bytes, 16 << 20,
+          "Largest response message; a request whose response would be "
+          "larger is refused before work starts");
 ABSL_FLAG(int, max_concurrent_searches, 8,
           "Searches (Cops, Plan, Scap) running at once; more are refused "
           "with RESOURCE_EXHAUSTED");
@@ -62,7 +89,21 @@ ABSL_FLAG(double, arena_pool_release_seconds, 10.0,
           "Kept search-tree memory that no search used for this long goes back "
           "to the system");
 ABSL_FLAG(double, drain_seconds, 5.0,
-          "On SIGTERM, time in-flight requests get to finish");
+          "On SIGTERM, time in-flight requests get to finish (0..3600); those "
+          "still running then are cancelled, and the process exits at the "
+          "latest 2 s later");
+ABSL_FLAG(bool, reuse_port, false,
+          "Let other processes listen on the same port (SO_REUSEPORT: the "
+          "kernel splits connections between them); without it a port in use "
+          "is an error");
+ABSL_FLAG(std::string, tls_cert_file, "",
+          "PEM certificate chain of the server; with --tls_key_file, serve "
+          "TLS instead of plaintext");
+ABSL_FLAG(std::string, tls_key_file, "",
+          "PEM private key of --tls_cert_file (unencrypted)");
+ABSL_FLAG(std::string, tls_client_ca_file, "",
+          "PEM CA certificates: clients must present a certificate signed by "
+          "one of them (mutual TLS); needs --tls_cert_file");
 ABSL_FLAG(int, metrics_port, 9464,
           "Port of the Prometheus /metrics endpoint (0: a free port, -1: off)");
 ABSL_FLAG(int, mmap_threshold_bytes, 128 << 10,
@@ -106,14 +147,173 @@ absl::Status CheckMemoryFlags() {
     return absl::InvalidArgumentError(absl::StrCat(
         "--arena_pool_release_seconds must be in (0, 86400], got ", release));
   }
+  const double drain = absl::GetFlag(FLAGS_drain_seconds);
+  if (!(drain >= 0 && drain <= 3600)) {  // also refuses NaN and infinity
+    return absl::InvalidArgumentError(
+        absl::StrCat("--drain_seconds must be in [0, 3600], got ", drain));
+  }
   return absl::OkStatus();
 }
 
-int Run() {
-  if (absl::Status s = CheckMemoryFlags(); !s.ok()) {
-    spdlog::critical("{}", std::string(s.message()));
-    return 2;
+// The text of the PEM file `path` given by --`flag`, which must hold a block
+// "-----BEGIN ...<label>-----" (gRPC would only fail at the first handshake,
+// or refuse the port without saying why).
+absl::StatusOr<std::string> ReadPem(const char* flag, const std::string& path,
+                                    absl::string_view label) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    return absl::NotFoundError(
+        absl::StrCat("--", flag, "=", path,
+                     ": cannot read the file: ", std::strerror(errno)));
   }
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string pem = text.str();
+  if (!absl::StrContains(pem, "-----BEGIN ") ||
+      !absl::StrContains(pem, absl::StrCat(label, "-----"))) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--", flag, "=", path, ": not a PEM file with a ", label,
+                     " (-----BEGIN ...", label, "-----)"));
+  }
+  if (absl::StrContains(pem, "ENCRYPTED PRIVATE KEY") ||
+      absl::StrContains(pem, "Proc-Type: 4,ENCRYPTED")) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--", flag, "=", path,
+                     ": the key is encrypted; give an unencrypted key"));
+  }
+  return pem;
+}
+
+// Cert and key go together; a client CA needs them.
+absl::Status CheckTlsFlags() {
+  const bool cert = !absl::GetFlag(FLAGS_tls_cert_file).empty();
+  const bool key = !absl::GetFlag(FLAGS_tls_key_file).empty();
+  if (cert != key) {
+    return absl::InvalidArgumentError(
+        cert ? "--tls_cert_file needs --tls_key_file (both or neither)"
+             : "--tls_key_file needs --tls_cert_file (both or neither)");
+  }
+  if (!cert && !absl::GetFlag(FLAGS_tls_client_ca_file).empty()) {
+    return absl::InvalidArgumentError(
+        "--tls_client_ca_file needs --tls_cert_file and --tls_key_file");
+  }
+  return absl::OkStatus();
+}
+
+// Plaintext without --tls_cert_file; TLS with it, requiring and verifying
+// client certificates when --tls_client_ca_file is set.
+absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> ServerCredentials() {
+  const std::string cert_file = absl::GetFlag(FLAGS_tls_cert_file);
+  const std::string key_file = absl::GetFlag(FLAGS_tls_key_file);
+  const std::string client_ca_file = absl::GetFlag(FLAGS_tls_client_ca_file);
+  if (cert_file.empty()) return grpc::InsecureServerCredentials();
+  grpc::SslServerCredentialsOptions options;
+  grpc::SslServerCredentialsOptions::PemKeyCertPair pair;
+  absl::StatusOr<std::string> cert =
+      ReadPem("tls_cert_file", cert_file, "CERTIFICATE");
+  if (!cert.ok()) return cert.status();
+  absl::StatusOr<std::string> key =
+      ReadPem("tls_key_file", key_file, "PRIVATE KEY");
+  if (!key.ok()) return key.status();
+  pair.cert_chain = *std::move(cert);
+  pair.private_key = *std::move(key);
+  options.pem_key_cert_pairs.push_back(std::move(pair));
+  if (!client_ca_file.empty()) {
+    absl::StatusOr<std::string> ca =
+        ReadPem("tls_client_ca_file", client_ca_file, "CERTIFICATE");
+    if (!ca.ok()) return ca.status();
+    options.pem_root_certs = *std::move(ca);
+    options.client_certificate_request =
+        GRPC_SSL_REQUEST_AND_REQUIRE_CLIENT_CERTIFICATE_AND_VERIFY;
+  }
+  return grpc::SslServerCredentials(options);
+}
+
+// True if another socket holds `host`:`port` (tried after gRPC could not
+// listen, to tell why: gRPC only logs it).
+bool PortInUse(const std::string& host, int port) {
+  addrinfo hints{};
+  hints.ai_family = AF_UNSPEC;
+  hints.ai_socktype = SOCK_STREAM;
+  hints.ai_flags = AI_PASSIVE;
+  addrinfo* found = nullptr;
+  const std::string service = std::to_string(port);
+  if (getaddrinfo(host.empty() ? nullptr : host.c_str(), service.c_str(),
+                  &hints, &found) != 0) {
+    return false;
+  }
+  bool in_use = false;
+  for (addrinfo* a = found; a != nullptr && !in_use; a = a->ai_next) {
+    const int fd = socket(a->ai_family, a->ai_socktype, a->ai_protocol);
+    if (fd < 0) continue;
+    const int one = 1;  // as gRPC: a port in TIME_WAIT is not in use
+    setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof(one));
+    in_use = bind(fd, a->ai_addr, a->ai_addrlen) != 0 && errno == EADDRINUSE;
+    close(fd);
+  }
+  freeaddrinfo(found);
+  return in_use;
+}
+
+// Ends the process if it has not exited by a deadline set at the shutdown
+// signal: a request that ignores cancellation must not keep a stopping
+// server alive past its drain time. Exit status 1 if the gRPC server had not
+// stopped by then; 0 if it had and only the teardown was still running (the
+// metrics endpoint's HTTP server takes up to 2 s to stop).
+class Watchdog {
+ public:
+  ~Watchdog() { Disarm(); }
+
+  // From the thread that took the signal.
+  void Arm(absl::Duration timeout) {
+    thread_ = std::thread([this, timeout] {
+      if (done_.WaitForNotificationWithTimeout(timeout)) return;
+      if (server_stopped_.load()) {
+        spdlog::warn(
+            "the server stopped, its teardown is still running {:.1f} s "
+            "after the shutdown signal; exiting now",
+            absl::ToDoubleSeconds(timeout));
+      } else {
+        spdlog::critical(
+            "still running {:.1f} s after the shutdown signal (a request did "
+            "not stop when cancelled); exiting now",
+            absl::ToDoubleSeconds(timeout));
+      }
+      spdlog::default_logger()->flush();
+      std::fflush(stdout);
+      std::_Exit(server_stopped_.load() ? 0 : 1);
+    });
+  }
+  // Every call has ended and the gRPC server is down.
+  void ServerStopped() { server_stopped_.store(true); }
+  // The process is about to exit on its own.
+  void Disarm() {
+    if (!done_.HasBeenNotified()) done_.Notify();
+    if (thread_.joinable()) thread_.join();
+  }
+
+ private:
+  absl::Notification done_;
+  std::atomic<bool> server_stopped_{false};
+  std::thread thread_;
+};
+
+int Run(Watchdog& watchdog) {
+  for (absl::Status s : {CheckMemoryFlags(), CheckTlsFlags()}) {
+    if (!s.ok()) {
+      spdlog::critical("{}", std::string(s.message()));
+      return 2;
+    }
+  }
+  // Read before the tables load, to fail fast.
+  absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> credentials =
+      ServerCredentials();
+  if (!credentials.ok()) {
+    spdlog::critical("{}", std::string(credentials.status().message()));
+    return 1;
+  }
+  const bool tls = !absl::GetFlag(FLAGS_tls_cert_file).empty();
+  const bool mutual_tls = !absl::GetFlag(FLAGS_tls_client_ca_file).empty();
   kplan::CtmTableSet tables;
   const absl::Time load_start = absl::Now();
   if (absl::Status s = LoadTables(tables); !s.ok()) {
@@ -142,6 +342,8 @@ int Run() {
   limits.max_nodes = absl::GetFlag(FLAGS_max_nodes);
   limits.max_memory_bytes = absl::GetFlag(FLAGS_max_memory_bytes);
   limits.max_concurrent_searches = absl::GetFlag(FLAGS_max_concurrent_searches);
+  limits.max_server_memory_bytes = absl::GetFlag(FLAGS_max_server_memory_bytes);
+  limits.max_response_bytes = absl::GetFlag(FLAGS_max_response_bytes);
   kplan::server::CacheSizes caches;
   caches.dp_bytes = static_cast<size_t>(absl::GetFlag(FLAGS_dp_cache_bytes));
   caches.complexity_bytes =
@@ -150,6 +352,16 @@ int Run() {
       static_cast<size_t>(absl::GetFlag(FLAGS_arena_pool_bytes));
   caches.arena_pool_release = std::chrono::milliseconds(static_cast<int64_t>(
       1000 * absl::GetFlag(FLAGS_arena_pool_release_seconds)));
+  if (absl::Status s = kplan::server::ResolveMemoryCaps(limits, caches);
+      !s.ok()) {
+    spdlog::critical("{}", std::string(s.message()));
+    return 2;
+  }
+  spdlog::info(
+      "memory: {} bytes in all (--max_server_memory_bytes), {} per search "
+      "(--max_memory_bytes), {} searches at once",
+      limits.max_server_memory_bytes, limits.max_memory_bytes,
+      limits.max_concurrent_searches);
   kplan::server::Metrics metrics;
   if (const int port = absl::GetFlag(FLAGS_metrics_port); port >= 0) {
     if (absl::Status s = metrics.Serve(absl::GetFlag(FLAGS_host), port);
@@ -171,13 +383,32 @@ int Run() {
   const std::string address =
       absl::StrCat(absl::GetFlag(FLAGS_host), ":", absl::GetFlag(FLAGS_port));
   int bound_port = 0;
-  builder.AddListeningPort(address, grpc::InsecureServerCredentials(),
-                           &bound_port);
+  builder.AddListeningPort(address, *credentials, &bound_port);
+  // gRPC sets SO_REUSEPORT by default: a second server on a taken port
+  // would start and silently take part of the traffic.
+  builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT,
+                             absl::GetFlag(FLAGS_reuse_port) ? 1 : 0);
   builder.SetMaxReceiveMessageSize(limits.max_message_bytes);
+  builder.SetMaxSendMessageSize(static_cast<int>(
+      std::min<int64_t>(limits.max_response_bytes, INT32_MAX)));
   builder.RegisterService(&service);
   std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
   if (server == nullptr || bound_port == 0) {
-    spdlog::critical("cannot listen on {}", address);
+    const int port = absl::GetFlag(FLAGS_port);
+    if (port != 0 && PortInUse(absl::GetFlag(FLAGS_host), port)) {
+      spdlog::critical(
+          "cannot listen on {}: port {} is in use (pass --reuse_port to "
+          "share it)",
+          address, port);
+    } else if (tls) {
+      spdlog::critical(
+          "cannot listen on {} with TLS: check that --tls_cert_file={} and "
+          "--tls_key_file={} hold a valid certificate and its key",
+          address, absl::GetFlag(FLAGS_tls_cert_file),
+          absl::GetFlag(FLAGS_tls_key_file));
+    } else {
+      spdlog::critical("cannot listen on {}", address);
+    }
     return 1;
   }
   server->GetHealthCheckService()->SetServingStatus(true);
@@ -185,12 +416,15 @@ int Run() {
   std::printf("kplan-server listening on %s:%d\n",
               absl::GetFlag(FLAGS_host).c_str(), bound_port);
   std::fflush(stdout);
-  spdlog::info("kplan-server {} listening on {}:{}", KPLAN_VERSION,
-               absl::GetFlag(FLAGS_host), bound_port);
+  spdlog::info("kplan-server {} listening on {}:{} ({})", KPLAN_VERSION,
+               absl::GetFlag(FLAGS_host), bound_port,
+               mutual_tls ? "mutual TLS"
+               : tls      ? "TLS"
+                          : "plaintext");
 
   // Signals are blocked in every thread (see main), so only this one sees
   // them, outside of signal-handler context.
-  std::thread shutdown([&server] {
+  std::thread shutdown([&server, &watchdog] {
     sigset_t set;
     sigemptyset(&set);
     sigaddset(&set, SIGINT);
@@ -198,14 +432,19 @@ int Run() {
     int sig = 0;
     sigwait(&set, &sig);
     const double drain = absl::GetFlag(FLAGS_drain_seconds);
+    watchdog.Arm(absl::Seconds(drain + 2));
     spdlog::info("signal {}: draining for up to {:.1f} s", sig, drain);
     server->GetHealthCheckService()->SetServingStatus(false);
+    // New calls are refused from now on; calls still running at the
+    // deadline are cancelled (handlers poll their context) and Shutdown
+    // returns when their handlers have returned.
     server->Shutdown(
         std::chrono::system_clock::now() +
         std::chrono::milliseconds(static_cast<int64_t>(drain * 1000)));
   });
   server->Wait();
   shutdown.join();
+  watchdog.ServerStopped();
   spdlog::info("kplan-server stopped");
   return 0;
 }
@@ -237,5 +476,8 @@ int main(int argc, char** argv) {
   sigaddset(&set, SIGINT);
   sigaddset(&set, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
-  return Run();
+  Watchdog watchdog;
+  const int exit_code = Run(watchdog);
+  watchdog.Disarm();
+  return exit_code;
 }

@@ -18,7 +18,7 @@ BUILD=(
 )
 TEST=(
   git libgtest-dev libgmock-dev libbenchmark-dev
-  python3 python3-yaml python3-grpcio python3-protobuf nodejs
+  python3 python3-yaml python3-grpcio python3-protobuf nodejs openssl
 )
 FUZZ=(clang-14 libclang-rt-14-dev libfuzzer-14-dev)
 PACKAGES=("${BUILD[@]}" "${TEST[@]}")

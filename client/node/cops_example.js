@@ -4,7 +4,8 @@
 //
 //   node cops_example.js --server=127.0.0.1:50051 [--size=10] [--actions=4]
 //       [--table=ctm-b4-d12] [--k=10] [--mode=paper|exact] [--timeout=60]
-//       [--max_nodes=N]
+//       [--max_nodes=N] [--tls_ca_file=CA.pem [--tls_cert_file=C.pem
+//       --tls_key_file=K.pem] [--tls_server_name=NAME]]
 //
 // Exit status: 0 when the search ended normally, also when it stopped at its
 // node budget (--max_nodes; a note on stderr says so, the solutions printed
@@ -35,6 +36,10 @@ async function main() {
         mode: { type: 'string', default: 'paper' },
         timeout: { type: 'string', default: '60' },
         max_nodes: { type: 'string' },
+        tls_ca_file: { type: 'string' },
+        tls_cert_file: { type: 'string' },
+        tls_key_file: { type: 'string' },
+        tls_server_name: { type: 'string' },
       },
     }));
   } catch (e) {
@@ -55,7 +60,17 @@ async function main() {
     usage(e.message);
   }
 
-  const client = new PlannerClient(values.server);
+  let client;
+  try {
+    client = new PlannerClient(values.server, {
+      caFile: values.tls_ca_file,
+      certFile: values.tls_cert_file,
+      keyFile: values.tls_key_file,
+      serverName: values.tls_server_name,
+    });
+  } catch (e) {
+    usage(e.message);  // a TLS file that cannot be read, or a lone cert
+  }
   const start = process.hrtime.bigint();
   const ms = () => Number(process.hrtime.bigint() - start) / 1e6;
   try {

@@ -5,6 +5,7 @@
 //
 //   const { PlannerClient, eval1Room, copsRequest } = require('./kplan_client');
 //   const client = new PlannerClient('127.0.0.1:50051');
+//   // over TLS: new PlannerClient('kplan.example.org:50051', { caFile: 'ca.crt' })
 //   const call = client.cops(copsRequest(eval1Room(10, 4), 'ctm-b4-d12', { k: 5 }));
 //   for await (const event of call) { ... }   // event.solution | .progress | .summary
 //   call.cancel();                            // the server stops the search
@@ -22,6 +23,7 @@
 // repeats them in every solution.
 'use strict';
 
+const fs = require('node:fs');
 const path = require('node:path');
 const grpc = require('@grpc/grpc-js');
 const protoLoader = require('@grpc/proto-loader');
@@ -106,12 +108,36 @@ function deadlineAfter(seconds) {
   return seconds === undefined ? undefined : new Date(Date.now() + seconds * 1000);
 }
 
-// One channel to a kplan-server at `address` ('host:port'). Unary methods
-// return promises; cops() returns the call, a readable object stream.
+// Channel credentials and options for `address`: plaintext when no TLS
+// option is given, else TLS verifying the server with the PEM CA
+// certificates in caFile (unset: the system's roots), presenting certFile and
+// keyFile (PEM) to a server that requires client certificates (mutual TLS),
+// and checking the server's certificate against serverName instead of the
+// host of the address when set.
+function channelCredentials({ caFile, certFile, keyFile, serverName } = {}) {
+  if (caFile === undefined && certFile === undefined && keyFile === undefined &&
+      serverName === undefined) {
+    return { credentials: grpc.credentials.createInsecure(), options: {} };
+  }
+  if ((certFile === undefined) !== (keyFile === undefined)) {
+    throw new RangeError('certFile and keyFile go together');
+  }
+  const read = (file) => (file === undefined ? null : fs.readFileSync(file));
+  return {
+    credentials: grpc.credentials.createSsl(read(caFile), read(keyFile), read(certFile)),
+    options: serverName === undefined ? {} : { 'grpc.ssl_target_name_override': serverName },
+  };
+}
+
+// One channel to a kplan-server at `address` ('host:port'), plaintext or,
+// with the TLS options of channelCredentials ({ caFile, certFile, keyFile,
+// serverName }), TLS. Unary methods return promises; cops() returns the
+// call, a readable object stream.
 class PlannerClient {
-  constructor(address) {
+  constructor(address, tls = {}) {
     this.address = address;
-    this.stub = new kplan.Planner(address, grpc.credentials.createInsecure());
+    const { credentials, options } = channelCredentials(tls);
+    this.stub = new kplan.Planner(address, credentials, options);
   }
 
   close() {
@@ -144,5 +170,6 @@ class PlannerClient {
 }
 
 module.exports = {
-  PlannerClient, eval1Room, copsRequest, pickTable, stoppedOnBudget, grpc, PROTO_DIR,
+  PlannerClient, channelCredentials, eval1Room, copsRequest, pickTable, stoppedOnBudget, grpc,
+  PROTO_DIR,
 };

@@ -39,6 +39,16 @@ def main(argv=None):
                              "cap)")
     parser.add_argument("--timeout", type=float, default=60.0,
                         help="deadline of the call, seconds")
+    parser.add_argument("--tls_ca_file",
+                        help="PEM CA certificates to verify the server with "
+                        "(turns TLS on)")
+    parser.add_argument("--tls_cert_file",
+                        help="PEM client certificate, for mutual TLS")
+    parser.add_argument("--tls_key_file",
+                        help="PEM key of --tls_cert_file")
+    parser.add_argument("--tls_server_name",
+                        help="name to check the server's certificate against "
+                        "instead of the host of --server")
     args = parser.parse_args(argv)
 
     # The names are printed with each solution as it arrives, before the
@@ -48,7 +58,16 @@ def main(argv=None):
         k=args.k, mode=args.mode, max_nodes=args.max_nodes,
         include_action_names=True)
     start = time.monotonic()
-    with kplan_client.PlannerClient(args.server) as client:
+    if (args.tls_cert_file is None) != (args.tls_key_file is None):
+        parser.error("--tls_cert_file and --tls_key_file go together")
+    try:
+        client = kplan_client.PlannerClient(
+            args.server, ca_file=args.tls_ca_file,
+            cert_file=args.tls_cert_file, key_file=args.tls_key_file,
+            server_name=args.tls_server_name)
+    except OSError as e:
+        parser.error("cannot read a TLS file: %s" % e)
+    with client:
         try:
             for kind, event in client.cops(request, timeout=args.timeout):
                 ms = (time.monotonic() - start) * 1e3

@@ -19,6 +19,14 @@ names come once, in summary.action_names (index = action), unless the
 request sets include_action_names (cops_request(..., include_action_names=
 True)), which repeats them in every solution.
 
+Over TLS (a server started with --tls_cert_file), give the CA that signed
+its certificate, and for mutual TLS the client's certificate and key:
+
+    PlannerClient("kplan.example.org:50051", ca_file="ca.crt")
+    PlannerClient("10.0.0.5:50051", ca_file="ca.crt",
+                  cert_file="client.crt", key_file="client.key",
+                  server_name="kplan.example.org")
+
 A PlannerClient owns one channel; it may be shared by threads (gRPC
 channels and stubs are thread-safe). A CopsStream is read by one thread;
 cancel() may be called from any thread.
@@ -39,7 +47,7 @@ except ImportError as e:  # pragma: no cover - a set-up error, not a bug
         "client/python/README.md shows (%s)" % e) from e
 
 __all__ = [
-    "PlannerClient", "CopsStream", "eval1_room", "cops_request",
+    "PlannerClient", "make_channel", "CopsStream", "eval1_room", "cops_request",
     "pick_table", "stopped_on_budget", "automaton_pb2", "complexity_pb2", "planner_pb2",
     "planning_pb2",
 ]
@@ -140,12 +148,44 @@ class CopsStream:
         return self._call.code()
 
 
-class PlannerClient:
-    """One channel to a kplan-server at `address` ("host:port")."""
+def _read(path):
+    with open(path, "rb") as f:
+        return f.read()
 
-    def __init__(self, address, channel=None):
+
+def make_channel(address, ca_file=None, cert_file=None, key_file=None,
+                 server_name=None, options=()):
+    """A channel to `address`: plaintext when no TLS argument is given,
+    else TLS verifying the server with the PEM CA certificates in `ca_file`
+    (None: the system's roots), presenting `cert_file` and `key_file` (PEM)
+    to a server that requires client certificates, and checking the
+    server's certificate against `server_name` instead of the host of
+    `address` when it is set."""
+    options = list(options)
+    if ca_file is None and cert_file is None and key_file is None \
+            and server_name is None:
+        return grpc.insecure_channel(address, options=options)
+    if (cert_file is None) != (key_file is None):
+        raise ValueError("cert_file and key_file go together")
+    credentials = grpc.ssl_channel_credentials(
+        root_certificates=_read(ca_file) if ca_file else None,
+        private_key=_read(key_file) if key_file else None,
+        certificate_chain=_read(cert_file) if cert_file else None)
+    if server_name:
+        options.append(("grpc.ssl_target_name_override", server_name))
+    return grpc.secure_channel(address, credentials, options=options)
+
+
+class PlannerClient:
+    """One channel to a kplan-server at `address` ("host:port"), plaintext
+    or, with the TLS arguments of make_channel, TLS."""
+
+    def __init__(self, address, channel=None, ca_file=None, cert_file=None,
+                 key_file=None, server_name=None):
         self.address = address
-        self._channel = channel or grpc.insecure_channel(address)
+        self._channel = channel or make_channel(
+            address, ca_file=ca_file, cert_file=cert_file, key_file=key_file,
+            server_name=server_name)
         self.stub = planner_pb2_grpc.PlannerStub(self._channel)
 
     def close(self):

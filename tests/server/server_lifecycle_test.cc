@@ -1,8 +1,23 @@
-// Start-up, health, reflection and graceful shutdown of kplan-server.
+// Start-up, health, reflection, a port already in use, and graceful
+// shutdown of kplan-server.
 #include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
 #include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <utility>
 
+#include "absl/status/status.h"
+#include "absl/strings/str_cat.h"
+#include "absl/synchronization/notification.h"
+#include "absl/time/clock.h"
+#include "absl/time/time.h"
 #include "gmock/gmock.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "grpcpp/generic/generic_stub.h"
@@ -16,6 +31,27 @@ namespace {
 
 using grpc::health::v1::HealthCheckRequest;
 using grpc::health::v1::HealthCheckResponse;
+using ::testing::HasSubstr;
+using ::testing::Not;
+
+// Runs kplan-server in the foreground with `flags` (the process must exit
+// by itself: `timeout` ends it after 60 s, exit 124); returns its exit
+// status and its output.
+std::pair<int, std::string> RunServerToExit(const std::string& flags) {
+  static int counter = 0;
+  const std::string log = absl::StrCat(::testing::TempDir(), "/kplan-exit-",
+                                       ::getpid(), "-", counter++, ".log");
+  const int status =
+      std::system(absl::StrCat("timeout 60 ", KPLAN_SERVER_BINARY,
+                               " --host=127.0.0.1 --metrics_port=-1 ", flags,
+                               " >", log, " 2>&1")
+                      .c_str());
+  std::ifstream in(log);
+  std::stringstream out;
+  out << in.rdbuf();
+  std::remove(log.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out.str()};
+}
 
 TEST(ServerLifecycleTest, ServesHealthAndStopsCleanlyOnSigterm) {
   testing::TestServer server;
@@ -78,6 +114,117 @@ TEST(ServerLifecycleTest, BadTableFileFailsStartupWithTheReason) {
   ASSERT_FALSE(started.ok());
   EXPECT_THAT(std::string(started.status().message()),
               ::testing::HasSubstr("not normalized"));
+}
+
+TEST(ServerLifecycleTest, BadDrainSecondsFailsStartup) {
+  for (const std::string value : {"-1", "3601", "inf", "nan"}) {
+    auto [code, out] =
+        RunServerToExit(absl::StrCat("--port=0 --drain_seconds=", value));
+    EXPECT_EQ(code, 2) << out;
+    EXPECT_THAT(out, HasSubstr("--drain_seconds must be in [0, 3600]"));
+  }
+}
+
+// gRPC would set SO_REUSEPORT, and a second server on the port would start
+// and take part of the first one's connections.
+TEST(ServerLifecycleTest, APortInUseIsAnError) {
+  testing::TestServer first;
+  ASSERT_TRUE(first.ok());
+  const int port = first.process().port();
+  auto [code, out] = RunServerToExit(absl::StrCat("--ctm_dir= --port=", port));
+  EXPECT_EQ(code, 1) << out;
+  EXPECT_THAT(out, HasSubstr(absl::StrCat("port ", port,
+                                          " is in use (pass --reuse_port")));
+  // The first server is unaffected.
+  grpc::ClientContext context;
+  v1::ListTablesResponse tables;
+  EXPECT_TRUE(
+      first.stub().ListTables(&context, v1::ListTablesRequest(), &tables).ok());
+}
+
+TEST(ServerLifecycleTest, ReusePortLetsTwoServersShareAPort) {
+  testing::TestServer first({"--reuse_port"});
+  ASSERT_TRUE(first.ok());
+  const std::string port = absl::StrCat("--port=", first.process().port());
+  auto second = testing::ServerProcess::Start(
+      KPLAN_SERVER_BINARY, {port, "--reuse_port", "--ctm_dir="});
+  ASSERT_TRUE(second.ok()) << second.status();
+  EXPECT_EQ((*second)->port(), first.process().port());
+  EXPECT_EQ((*second)->Stop(SIGTERM), 0) << (*second)->Log();
+}
+
+// A search that would run for minutes is cancelled at the end of the
+// drain, and the process exits (by itself or by its watchdog) within
+// drain + 2 s of the signal.
+TEST(ServerLifecycleTest, SigtermCancelsALongSearchAfterTheDrain) {
+  constexpr double kDrainSeconds = 1;
+  testing::TestServer server({"--drain_seconds=1", "--max_nodes=100000000000",
+                              "--max_results=100000000"});
+  ASSERT_TRUE(server.ok());
+  v1::CopsRequest request;
+  request.mutable_automaton()->mutable_grid()->set_preset(
+      v1::GRID_PRESET_EVAL1);
+  request.mutable_automaton()->mutable_grid()->set_size(60);
+  request.mutable_automaton()->mutable_grid()->set_actions(
+      v1::GRID_ACTION_SET_FOUR);
+  request.mutable_estimator()->set_table("syn-b4");
+  request.set_mode(v1::COPS_MODE_EXACT);
+  request.mutable_budget()->set_max_results(100000000);
+  request.mutable_budget()->set_max_nodes(100000000000);
+  request.set_progress_interval_ms(10);
+
+  grpc::ClientContext context;
+  absl::Notification in_flight;
+  grpc::Status status;
+  int64_t events_after_signal = 0;
+  bool got_progress = false;
+  std::atomic<bool> signalled{false};
+  std::thread reader([&] {
+    auto stream = server.stub().Cops(&context, request);
+    v1::CopsResponse event;
+    while (stream->Read(&event)) {
+      if (event.has_progress() && !got_progress) {
+        got_progress = true;
+        in_flight.Notify();
+      }
+      if (signalled) ++events_after_signal;
+    }
+    status = stream->Finish();
+    if (!in_flight.HasBeenNotified()) in_flight.Notify();
+  });
+  in_flight.WaitForNotification();
+  if (!got_progress) {
+    reader.join();
+    FAIL() << "the search did not start: " << status.error_message();
+  }
+  const absl::Time signal_time = absl::Now();
+  signalled = true;
+  const int exit_status = server.process().Stop(SIGTERM);
+  const absl::Duration took = absl::Now() - signal_time;
+  reader.join();
+  std::printf(
+      "SIGTERM: exit %d after %.0f ms (drain %.0f s); the stream got %lld "
+      "events during the drain and ended %s\n",
+      exit_status, absl::ToDoubleMilliseconds(took), kDrainSeconds,
+      static_cast<long long>(events_after_signal),
+      absl::StatusCodeToString(
+          static_cast<absl::StatusCode>(status.error_code()))
+          .c_str());
+  // Drained (the search kept running), then cancelled, then exited.
+  EXPECT_GT(events_after_signal, 0);
+  EXPECT_FALSE(status.ok());
+  EXPECT_NE(status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED)
+      << "the search ended on its own: " << status.error_message();
+  EXPECT_GE(took, absl::Seconds(kDrainSeconds) - absl::Milliseconds(50));
+  // The watchdog fires at drain + 2 s; the margin is the time it takes to
+  // log, exit and be reaped.
+  EXPECT_LE(took, absl::Seconds(kDrainSeconds + 2) + absl::Milliseconds(250))
+      << server.process().Log();
+  // The cancelled search returned: the server stopped cleanly (exit 0),
+  // the watchdog did not have to end a running call.
+  EXPECT_EQ(exit_status, 0) << server.process().Log();
+  EXPECT_THAT(server.process().Log(),
+              Not(HasSubstr("did not stop when cancelled")));
 }
 
 }  // namespace
