@@ -33,4 +33,4 @@ ENV FLAGS_host=0.0.0.0 FLAGS_port=50051 FLAGS_metrics_port=9464
 EXPOSE 50051 9464
 HEALTHCHECK --interval=10s --timeout=5s --start-period=15s --retries=3 \
   CMD kplan health --server=127.0.0.1:${FLAGS_port} --timeout_ms=3000 || exit 1
-ENTRYPOINT ["kplan-server", "--tryfromenv=host,port,metrics_port,ctm_dir,ctm_tables,max_batch_sequences,max_sequence_length,max_message_bytes,max_automaton_size,max_results,max_nodes,max_memory_bytes,max_concurrent_searches,dp_cache_bytes,complexity_cache_bytes,arena_pool_bytes,arena_pool_release_seconds,mmap_threshold_bytes,drain_seconds,log_level"]
+ENTRYPOINT ["kplan-server", "--tryfromenv=host,port,metrics_port,ctm_dir,ctm_tables,max_batch_sequences,max_sequence_length,max_message_bytes,max_automaton_size,max_results,max_nodes,max_memory_bytes,max_server_memory_bytes,max_response_bytes,max_concurrent_searches,dp_cache_bytes,complexity_cache_bytes,arena_pool_bytes,arena_pool_release_seconds,mmap_threshold_bytes,drain_seconds,reuse_port,tls_cert_file,tls_key_file,tls_client_ca_file,log_level"]

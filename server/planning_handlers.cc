@@ -61,7 +61,7 @@ struct ValidSearch {
   ResolvedEstimator estimator;
   SearchOptions options;
   absl::Duration interval;
-  // Reserved at admission: search budget + automaton + DP.
+  // Reserved at admission: the memory budget (automaton + DP + search).
   int64_t memory_bytes = 0;
 };
 
@@ -124,14 +124,26 @@ absl::StatusOr<ValidSearch> ValidateSearch(ServerState& state,
       !s.ok()) {
     return s;
   }
+  // The memory budget covers all the request holds: its automaton, the DP
+  // and the search (so that the server's caps add up: concurrency x
+  // --max_memory_bytes fits the bound).
+  const int64_t fixed =
+      AutomatonBytes(m) + DpSolution::BytesFor(m.num_states(), m.horizon());
+  if (fixed >= budget->max_memory_bytes) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "budget.max_memory_bytes = %d (or the server's --max_memory_bytes "
+        "when unset) cannot hold this automaton and its dynamic programming "
+        "(%d bytes) and a search; raise it or shrink the automaton",
+        budget->max_memory_bytes, fixed));
+  }
   out.options.mode = f.mode;
   out.options.start_state = *start_state;
   out.options.bdm = out.estimator.bdm->config();
   out.options.beta = f.beta;
   out.options.budget = *budget;
+  out.options.budget.max_memory_bytes = budget->max_memory_bytes - fixed;
   out.options.budget.deadline = absl::FromChrono(context->deadline());
-  out.memory_bytes = budget->max_memory_bytes + AutomatonBytes(m) +
-                     DpSolution::BytesFor(m.num_states(), m.horizon());
+  out.memory_bytes = budget->max_memory_bytes;
   return out;
 }
 

@@ -116,6 +116,12 @@ absl::StatusOr<ValidScap> Validate(const ServerState& state,
       ToCoreBudget(request.budget(), state.limits, /*default_results=*/1);
   if (!budget.ok()) return budget.status();
   out.budget = *budget;
+  if (AutomatonBytes(m) >= out.budget.max_memory_bytes) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "budget.max_memory_bytes = %d (or the server's --max_memory_bytes "
+        "when unset) cannot hold this automaton (%d bytes) and its work",
+        out.budget.max_memory_bytes, AutomatonBytes(m)));
+  }
 
   out.starts.assign(request.start_states().begin(),
                     request.start_states().end());
@@ -217,9 +223,11 @@ grpc::Status HandleScap(ServerState& state, grpc::ServerContext* context,
   if (!valid.ok()) return ToGrpc(valid.status());
   const Automaton& m = *valid->automaton.automaton;
   const int stages = static_cast<int>(valid->lengths.size());
-  absl::StatusOr<std::unique_ptr<Admission>> admission = Admission::Admit(
-      state, context, valid->budget.max_memory_bytes + AutomatonBytes(m),
-      valid->budget.max_memory_bytes, valid->budget.max_nodes);
+  // The memory budget covers the automaton and all the work.
+  absl::StatusOr<std::unique_ptr<Admission>> admission =
+      Admission::Admit(state, context, valid->budget.max_memory_bytes,
+                       valid->budget.max_memory_bytes - AutomatonBytes(m),
+                       valid->budget.max_nodes);
   if (!admission.ok()) return ToGrpc(admission.status());
   ActiveSearch active(state.metrics);
   WorkBudget& budget = (*admission)->budget();

@@ -8,10 +8,12 @@ data:
   FLAGS_port: "50051"
   FLAGS_metrics_port: "9464"
   FLAGS_max_concurrent_searches: "4"
-  # Memory: 4 searches x 256 MiB + caches (128 + 256 MiB) + kept search
-  # chunks (256 MiB) + tables (~60 MiB) stays below the container's 2Gi
-  # limit, so a search hits its budget (RESOURCE_EXHAUSTED) before the pod
-  # is OOM-killed.
+  # Memory: the server's bound (1.8 GiB) holds 4 searches x 256 MiB +
+  # caches (128 + 256 MiB) + kept search chunks (256 MiB); with the tables
+  # (~60 MiB) it stays below the container's 2Gi limit, so a request is
+  # refused or stops on its budget before the pod is OOM-killed. (Unset, the
+  # bound would be 3/4 of the cgroup limit: 1.5 GiB, room for 3 searches.)
+  FLAGS_max_server_memory_bytes: "1932735283"
   FLAGS_max_memory_bytes: "268435456"
   FLAGS_dp_cache_bytes: "134217728"
   FLAGS_complexity_cache_bytes: "268435456"

@@ -131,6 +131,10 @@ class DeployFilesTest(unittest.TestCase):
         limit = self.container["resources"]["limits"]["memory"]
         self.assertTrue(limit.endswith("Gi"), limit)
         self.assertLess(held + tables, int(limit[:-2]) << 30)
+        # The server's own bound admits every search at once and fits too.
+        bound = int(f["FLAGS_max_server_memory_bytes"])
+        self.assertLessEqual(held, bound)
+        self.assertLess(bound + tables, int(limit[:-2]) << 30)
 
     def test_selectors_and_targets_match(self):
         labels = self.deployment["spec"]["template"]["metadata"]["labels"]
