@@ -9,8 +9,8 @@
 #
 # --time: seconds per target (default 60); --runs: executions per target;
 # --jobs: targets fuzzed at once (default: the number of cores).
-# TARGET: automaton_spec, complexity, ctm_table, grid_world (default: all).
-# KPLAN_FUZZ_KEEP=1 keeps the scratch directory (the grown corpora).
+# TARGET: automaton_spec, complexity, ctm_table, grid_world, rpc (default:
+# all). KPLAN_FUZZ_KEEP=1 keeps the scratch directory (the grown corpora).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -22,7 +22,7 @@ while [ $# -gt 0 ]; do
     --time) limit=(-max_total_time="$2"); shift 2 ;;
     --runs) limit=(-runs="$2"); shift 2 ;;
     --jobs) jobs="$2"; shift 2 ;;
-    -h|--help) sed -n '2,13p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
     -*) echo "fuzz: unknown option $1" >&2; exit 2 ;;
     *) targets+=("$1"); shift ;;
   esac
@@ -30,7 +30,7 @@ done
 case "$jobs" in
   ''|*[!0-9]*|0) echo "fuzz: --jobs wants a positive integer, got '$jobs'" >&2; exit 2 ;;
 esac
-all=(automaton_spec complexity ctm_table grid_world)
+all=(automaton_spec complexity ctm_table grid_world rpc)
 [ ${#targets[@]} -gt 0 ] || targets=("${all[@]}")
 for t in "${targets[@]}"; do
   if [ ! -d "tests/fuzz/corpus/$t" ]; then
@@ -41,7 +41,7 @@ done
 
 ./tools/install-deps.sh fuzz
 cmake --preset fuzz >/dev/null
-cmake --build --preset fuzz -j "$(nproc)"
+cmake --build --preset fuzz -j "$(nproc)" --target "${targets[@]/#/fuzz_}"
 
 scratch=$(mktemp -d "${TMPDIR:-/tmp}/kplan-fuzz.XXXXXX")
 if [ "${KPLAN_FUZZ_KEEP:-0}" != 1 ]; then
@@ -61,10 +61,19 @@ fuzz_one() {
   seeds=$(find "$dir/corpus" -type f | wc -l)
   log="$dir/fuzz.log"
   echo "fuzz: $t (${limit[*]}, $seeds seeds)"
-  # -timeout: an input slower than 10 s is a finding; -rss_limit_mb bounds
-  # memory (the targets skip inputs that are valid but merely large).
-  "./build-fuzz/fuzz/fuzz_$t" "${limit[@]}" -timeout=10 -rss_limit_mb=2048 \
-    -print_final_stats=1 -artifact_prefix="$dir/artifacts/" \
+  # -timeout: an input slower than this is a finding; -rss_limit_mb bounds
+  # the process's memory (the core targets skip inputs that are valid but
+  # merely large). rpc, the service with small caps: 1 s, and 256 MB for the
+  # whole process's RSS and for any one allocation. ASan's quarantine of
+  # freed blocks is cut from 256 MB to 16 MB for it, or the quarantine alone
+  # would take the process past 256 MB (docs/reliability.md).
+  local caps=(-timeout=10 -rss_limit_mb=2048) asan="${ASAN_OPTIONS:-}"
+  if [ "$t" = rpc ]; then
+    caps=(-timeout=1 -rss_limit_mb=256 -malloc_limit_mb=256)
+    asan="quarantine_size_mb=16${asan:+:$asan}"
+  fi
+  ASAN_OPTIONS="$asan" "./build-fuzz/fuzz/fuzz_$t" "${limit[@]}" \
+    "${caps[@]}" -print_final_stats=1 -artifact_prefix="$dir/artifacts/" \
     "$dir/corpus" >"$log" 2>&1 || status=$?
   local crashes leaks other execs rate units
   crashes=$(find "$dir/artifacts" -name 'crash-*' | wc -l)

@@ -5,7 +5,14 @@
 #    replay_main.cc instead, and ctest runs it once over corpus/<name>/, so
 #    the seeds, regression inputs of fixed crashes among them, are checked by
 #    the normal test suite.
+# `rpc` drives the gRPC service in process, so it needs the service
+# (KPLAN_BUILD_SERVICE=ON); fuzz_<name>_LIBS lists what a target links
+# besides kplan_core.
 set(KPLAN_FUZZ_TARGETS automaton_spec complexity ctm_table grid_world)
+if(TARGET kplan_service)
+  list(APPEND KPLAN_FUZZ_TARGETS rpc)
+  set(fuzz_rpc_LIBS kplan_service kplan_proto)
+endif()
 
 foreach(name ${KPLAN_FUZZ_TARGETS})
   set(target fuzz_${name})
@@ -18,7 +25,7 @@ foreach(name ${KPLAN_FUZZ_TARGETS})
       COMMAND ${target} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
     set_tests_properties(${target}_corpus PROPERTIES TIMEOUT 120 LABELS fuzz)
   endif()
-  target_link_libraries(${target} PRIVATE kplan_core)
+  target_link_libraries(${target} PRIVATE kplan_core ${fuzz_${name}_LIBS})
   target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${target} PRIVATE
     KPLAN_SHARED_DIR="${KPLAN_SHARED_DIR}")
