@@ -33,6 +33,7 @@ absl::StatusOr<DpSolution> DpSolution::Solve(const Automaton& automaton,
   dp.masks_.assign((static_cast<size_t>(dp.horizon_) + 1) * n, 0);
   // A layer is |S| * |A| steps; poll about every 2^16.
   const size_t poll_states = std::max<size_t>(1, (size_t{1} << 16) / m);
+  size_t until_poll = 1;  // poll before the first state, too
   for (int t = dp.horizon_; t >= 0; --t) {
     const StateId* next = automaton.NextRow(t);
     const double* reward = automaton.RewardRow(t);
@@ -40,7 +41,8 @@ absl::StatusOr<DpSolution> DpSolution::Solve(const Automaton& automaton,
     double* v = &dp.values_[t * n];
     uint64_t* mask = &dp.masks_[t * n];
     for (size_t s = 0; s < n; ++s) {
-      if (s % poll_states == 0) {
+      if (--until_poll == 0) {
+        until_poll = poll_states;
         if (absl::Status st = CheckBudget(budget); !st.ok()) return st;
       }
       const size_t row = s * m;
