@@ -3,6 +3,8 @@
 # (reported as skipped) when no alphabet-4 CTM table is available: neither
 # in the server's default directory (KPLAN_CTM_DIR, data/ctm) nor in
 # $KPLAN_SHARED_DIR/ctm.
+# Their TLS cases make certificates with the openssl command at test time
+# and are skipped when it is not on PATH.
 
 set(KPLAN_CALLERS_PYTHON /usr/bin/python3 CACHE FILEPATH
     "Python for the Python caller: the system python3, where the Debian packages python3-grpcio and python3-protobuf install")

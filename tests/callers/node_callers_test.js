@@ -9,6 +9,11 @@
 // $KPLAN_SHARED_DIR/ctm (default --shared). Without either it exits 77
 // (skipped). Then streams COPS on the paper's small room and checks the
 // events, errors and cancellation, and runs client/node/cops_example.js.
+// The TLS cases make a CA, a server certificate (SAN localhost, 127.0.0.1)
+// and a client certificate with the openssl command in a temp dir, start a
+// server of their own with --tls_cert_file/--tls_key_file (and
+// --tls_client_ca_file for mutual TLS) and no tables, and check who gets an
+// answer; they are skipped when openssl is not on PATH.
 // client/node/node_modules must be installed (npm ci; ctest's fixture
 // callers_node_modules does it).
 'use strict';
@@ -58,11 +63,11 @@ function extraFlags(binary) {
 
 // kplan-server on 127.0.0.1 with a free port; logs to a temp file.
 class ServerProcess {
-  static start(binary, ctmDir) {
+  static start(binary, ctmDir, flags = []) {
     const logPath = path.join(fs.mkdtempSync(path.join(os.tmpdir(), 'kplan-server-')), 'log');
     const logFd = fs.openSync(logPath, 'w');
     const proc = spawn(binary, ['--host=127.0.0.1', '--port=0', `--ctm_dir=${ctmDir}`,
-      '--log_level=info', '--drain_seconds=1', ...extraFlags(binary)],
+      '--log_level=info', '--drain_seconds=1', ...extraFlags(binary), ...flags],
     { stdio: ['ignore', 'pipe', logFd] });
     fs.closeSync(logFd);
     const server = new ServerProcess(proc, logPath);
@@ -120,6 +125,67 @@ class ServerProcess {
   }
 }
 
+// A CA, a server certificate it signed (SAN localhost and 127.0.0.1) and a
+// client certificate it signed, made with the openssl command in a temp dir
+// (as tests/server/tls_test.cc makes them); null when openssl is not on PATH.
+class Pki {
+  static make() {
+    const probe = spawnSync('openssl', ['version'], { encoding: 'utf8', timeout: 30000 });
+    if (probe.error || probe.status !== 0) return null;
+    const pki = new Pki(fs.mkdtempSync(path.join(os.tmpdir(), 'kplan-tls-')));
+    fs.writeFileSync(pki.path('server.ext'),
+        'subjectAltName=DNS:localhost,IP:127.0.0.1\nextendedKeyUsage=serverAuth\n');
+    fs.writeFileSync(pki.path('client.ext'), 'extendedKeyUsage=clientAuth\n');
+    const key = ['-newkey', 'ec', '-pkeyopt', 'ec_paramgen_curve:prime256v1'];
+    const steps = [
+      ['req', '-x509', ...key, '-nodes', '-sha256', '-days', '2', '-subj', '/CN=kplan test CA',
+        '-addext', 'basicConstraints=critical,CA:TRUE',
+        '-addext', 'keyUsage=critical,keyCertSign,cRLSign', '-keyout', 'ca.key', '-out', 'ca.crt'],
+      ['req', ...key, '-nodes', '-subj', '/CN=localhost',
+        '-keyout', 'server.key', '-out', 'server.csr'],
+      ['x509', '-req', '-sha256', '-days', '2', '-in', 'server.csr', '-CA', 'ca.crt',
+        '-CAkey', 'ca.key', '-CAcreateserial', '-extfile', 'server.ext', '-out', 'server.crt'],
+      ['req', ...key, '-nodes', '-subj', '/CN=kplan test client',
+        '-keyout', 'client.key', '-out', 'client.csr'],
+      ['x509', '-req', '-sha256', '-days', '2', '-in', 'client.csr', '-CA', 'ca.crt',
+        '-CAkey', 'ca.key', '-CAcreateserial', '-extfile', 'client.ext', '-out', 'client.crt'],
+    ];
+    for (const step of steps) {
+      const run = spawnSync('openssl', step, { cwd: pki.dir, encoding: 'utf8', timeout: 60000 });
+      if (run.error || run.status !== 0) {
+        pki.remove();
+        throw new Error(`openssl ${step.join(' ')} failed: ${run.error ?? ''}\n` +
+            `${run.stdout}${run.stderr}`);
+      }
+    }
+    return pki;
+  }
+
+  constructor(dir) {
+    this.dir = dir;
+  }
+
+  path(name) {
+    return path.join(this.dir, name);
+  }
+
+  tlsFlags() {
+    return [`--tls_cert_file=${this.path('server.crt')}`,
+      `--tls_key_file=${this.path('server.key')}`];
+  }
+
+  mutualTlsFlags() {
+    return [...this.tlsFlags(), `--tls_client_ca_file=${this.path('ca.crt')}`];
+  }
+
+  remove() {
+    fs.rmSync(this.dir, { recursive: true, force: true });
+  }
+}
+
+const NO_OPENSSL = 'openssl is not on PATH (tools/install-deps.sh installs it); ' +
+    'the TLS cases need it to make certificates';
+
 function hasTableFiles(dir) {
   try {
     return fs.readdirSync(dir).some((n) => n.endsWith('.kctm') || n.endsWith('.tsv'));
@@ -166,6 +232,8 @@ async function rejects(promise) {
 
 const tests = [];
 const test = (name, fn) => tests.push({ name, fn });
+// A case that needs certificates: skipped without openssl.
+const tlsTest = (name, fn) => tests.push({ name, fn, tls: true });
 
 test('streams COPS on the small room', async ({ client, table }) => {
   const k = 5;
@@ -300,6 +368,65 @@ test('the example exits 0 on a budget stop', async ({ table, server }) => {
   assert.match(run.stderr, /stopped at its budget/);
 });
 
+// GetServerInfo from `address` with a client of its own (TLS options as
+// PlannerClient takes them).
+async function serverInfo(address, tls) {
+  const client = new kc.PlannerClient(address, tls);
+  try {
+    return await client.serverInfo(10);
+  } finally {
+    client.close();
+  }
+}
+
+async function assertUnavailable(address, tls) {
+  const err = await rejects(serverInfo(address, tls));
+  assert.equal(err.code, grpc.status.UNAVAILABLE, err.message);
+}
+
+// The TLS servers have no tables: GetServerInfo needs none.
+async function withServer(flags, fn) {
+  const server = await ServerProcess.start(args.server, '', flags);
+  try {
+    await fn(server);
+  } finally {
+    await server.stop();
+  }
+}
+
+tlsTest('a TLS caller with the CA gets answers', async ({ pki }) => {
+  await withServer(pki.tlsFlags(), async (server) => {
+    const port = server.address.split(':').at(-1);
+    const caFile = pki.path('ca.crt');
+    // By IP, by a name the certificate holds, and by IP checking that name.
+    const targets = [
+      [server.address, { caFile }],
+      [`localhost:${port}`, { caFile }],
+      [server.address, { caFile, serverName: 'localhost' }],
+    ];
+    for (const [address, tls] of targets) {
+      const info = await serverInfo(address, tls);
+      assert.ok(info.version, `${address} ${JSON.stringify(tls)}: ${JSON.stringify(info)}`);
+    }
+    assert.match(server.logText(), /\(TLS\)/);
+    // A plaintext caller is refused.
+    await assertUnavailable(server.address);
+  });
+});
+
+tlsTest('mutual TLS needs the client certificate', async ({ pki }) => {
+  await withServer(pki.mutualTlsFlags(), async (server) => {
+    const caFile = pki.path('ca.crt');
+    const info = await serverInfo(server.address,
+        { caFile, certFile: pki.path('client.crt'), keyFile: pki.path('client.key') });
+    assert.ok(info.version, JSON.stringify(info));
+    assert.match(server.logText(), /\(mutual TLS\)/);
+    // Without a client certificate, and in plaintext, it is refused.
+    await assertUnavailable(server.address, { caFile });
+    await assertUnavailable(server.address);
+  });
+});
+
 async function main() {
   const { server, table, reasons } = await startServerWithAlphabet4Table();
   if (!server) {
@@ -310,10 +437,28 @@ async function main() {
   console.log(`kplan-server at ${server.address}, table ${table}`);
   const client = new kc.PlannerClient(server.address);
   let failed = 0;
+  let skipped = 0;
+  let pki = null;
+  let pkiError = null;
   try {
-    for (const [i, { name, fn }] of tests.entries()) {
+    pki = Pki.make();
+  } catch (e) {
+    pkiError = e;
+  }
+  try {
+    for (const [i, { name, fn, tls }] of tests.entries()) {
+      if (tls && pkiError) {
+        failed++;
+        console.log(`not ok ${i + 1} - ${name}\n${pkiError.message}`);
+        continue;
+      }
+      if (tls && !pki) {
+        skipped++;
+        console.log(`ok ${i + 1} - ${name} # SKIP ${NO_OPENSSL}`);
+        continue;
+      }
       try {
-        await fn({ client, table, server });
+        await fn({ client, table, server, pki });
         console.log(`ok ${i + 1} - ${name}`);
       } catch (e) {
         failed++;
@@ -323,8 +468,10 @@ async function main() {
   } finally {
     client.close();
     await server.stop();
+    if (pki) pki.remove();
   }
-  console.log(`${tests.length - failed} of ${tests.length} passed`);
+  console.log(`${tests.length - failed - skipped} of ${tests.length} passed` +
+      (skipped ? `, ${skipped} skipped` : ''));
   return failed === 0 ? 0 : 1;
 }
 

@@ -9,6 +9,12 @@ alphabet-4 table: the project's tables, else the published ones in
 $KPLAN_SHARED_DIR/ctm (default --shared). Without either it exits 77
 (skipped). Then streams COPS on the paper's small room and checks the
 events, errors and cancellation, and runs client/python/cops_example.py.
+
+The TLS cases make a CA, a server certificate (SAN localhost, 127.0.0.1)
+and a client certificate with the openssl command in a temp dir, start a
+server of their own with --tls_cert_file/--tls_key_file (and
+--tls_client_ca_file for mutual TLS) and no tables, and check who gets an
+answer. They are skipped when openssl is not on PATH.
 """
 
 import argparse
@@ -16,6 +22,7 @@ import math
 import os
 import re
 import select
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -31,12 +38,13 @@ TABLE = None   # the alphabet-4 table it serves
 class ServerProcess:
     """kplan-server on 127.0.0.1 with a free port; logs to a temp file."""
 
-    def __init__(self, binary, ctm_dir):
+    def __init__(self, binary, ctm_dir, flags=()):
         self.log = tempfile.NamedTemporaryFile(
             mode="w+", prefix="kplan-server-", suffix=".log", delete=False)
         self.proc = subprocess.Popen(
             [binary, "--host=127.0.0.1", "--port=0", "--ctm_dir=" + ctm_dir,
-             "--log_level=info", "--drain_seconds=1"] + extra_flags(binary),
+             "--log_level=info", "--drain_seconds=1"] + extra_flags(binary)
+            + list(flags),
             stdout=subprocess.PIPE, stderr=self.log)
         # The server prints "kplan-server listening on HOST:PORT" once it
         # serves (tables are loaded before that); other lines may precede it.
@@ -88,6 +96,64 @@ def extra_flags(binary):
     helpfull = subprocess.run([binary, "--helpfull"], capture_output=True,
                               text=True, timeout=30).stdout
     return ["--metrics_port=-1"] if "--metrics_port" in helpfull else []
+
+
+class Pki:
+    """A CA, a server certificate it signed (SAN localhost and 127.0.0.1)
+    and a client certificate it signed, made with the openssl command in a
+    temp dir (as tests/server/tls_test.cc makes them)."""
+
+    KEY = ["-newkey", "ec", "-pkeyopt", "ec_paramgen_curve:prime256v1"]
+
+    def __init__(self):
+        self._dir = tempfile.TemporaryDirectory(prefix="kplan-tls-")
+        self.dir = self._dir.name
+        with open(self.path("server.ext"), "w") as f:
+            f.write("subjectAltName=DNS:localhost,IP:127.0.0.1\n"
+                    "extendedKeyUsage=serverAuth\n")
+        with open(self.path("client.ext"), "w") as f:
+            f.write("extendedKeyUsage=clientAuth\n")
+        steps = [
+            ["req", "-x509"] + self.KEY + [
+                "-nodes", "-sha256", "-days", "2",
+                "-subj", "/CN=kplan test CA",
+                "-addext", "basicConstraints=critical,CA:TRUE",
+                "-addext", "keyUsage=critical,keyCertSign,cRLSign",
+                "-keyout", "ca.key", "-out", "ca.crt"],
+            ["req"] + self.KEY + [
+                "-nodes", "-subj", "/CN=localhost",
+                "-keyout", "server.key", "-out", "server.csr"],
+            ["x509", "-req", "-sha256", "-days", "2", "-in", "server.csr",
+             "-CA", "ca.crt", "-CAkey", "ca.key", "-CAcreateserial",
+             "-extfile", "server.ext", "-out", "server.crt"],
+            ["req"] + self.KEY + [
+                "-nodes", "-subj", "/CN=kplan test client",
+                "-keyout", "client.key", "-out", "client.csr"],
+            ["x509", "-req", "-sha256", "-days", "2", "-in", "client.csr",
+             "-CA", "ca.crt", "-CAkey", "ca.key", "-CAcreateserial",
+             "-extfile", "client.ext", "-out", "client.crt"],
+        ]
+        for step in steps:
+            run = subprocess.run(["openssl"] + step, cwd=self.dir,
+                                 capture_output=True, text=True, timeout=60)
+            if run.returncode != 0:
+                self.close()
+                raise RuntimeError("openssl %s failed:\n%s%s"
+                                   % (" ".join(step), run.stdout, run.stderr))
+
+    def path(self, name):
+        return os.path.join(self.dir, name)
+
+    def tls_flags(self):
+        return ["--tls_cert_file=" + self.path("server.crt"),
+                "--tls_key_file=" + self.path("server.key")]
+
+    def mutual_tls_flags(self):
+        return self.tls_flags() + [
+            "--tls_client_ca_file=" + self.path("ca.crt")]
+
+    def close(self):
+        self._dir.cleanup()
 
 
 def has_table_files(path):
@@ -216,7 +282,8 @@ class PythonCallerTest(unittest.TestCase):
         request = kplan_client.cops_request(
             kplan_client.eval1_room(10, actions=4), TABLE, k=8, mode="exact")
         events = collect(self.client.cops(request, timeout=60))
-        complexities = [e.complexity for kind, e in events if kind == "solution"]
+        complexities = [e.complexity for kind, e in events
+                        if kind == "solution"]
         self.assertEqual(len(complexities), 8)
         self.assertEqual(complexities, sorted(complexities))
 
@@ -285,6 +352,68 @@ class PythonCallerTest(unittest.TestCase):
             lines[-1].startswith("summary: STOP_REASON_NODE_LIMIT"),
             run.stdout)
         self.assertIn("stopped at its budget", run.stderr)
+
+
+@unittest.skipIf(shutil.which("openssl") is None,
+                 "openssl is not on PATH (tools/install-deps.sh installs it); "
+                 "the TLS cases need it to make certificates")
+class PythonCallerTlsTest(unittest.TestCase):
+    """The caller against servers of their own over TLS and mutual TLS,
+    with no tables (GetServerInfo needs none)."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.pki = Pki()
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.pki.close()
+
+    def start(self, flags):
+        server = ServerProcess(ARGS.server, "", flags)
+        self.addCleanup(server.stop)
+        return server
+
+    def server_info(self, address, **tls):
+        with kplan_client.PlannerClient(address, **tls) as client:
+            return client.server_info(timeout=10)
+
+    def assert_unavailable(self, address, **tls):
+        with self.assertRaises(grpc.RpcError) as raised:
+            self.server_info(address, **tls)
+        self.assertEqual(raised.exception.code(),
+                         grpc.StatusCode.UNAVAILABLE,
+                         raised.exception.details())
+
+    def test_tls_caller_with_the_ca_gets_answers(self):
+        server = self.start(self.pki.tls_flags())
+        port = server.address.rsplit(":", 1)[1]
+        ca = self.pki.path("ca.crt")
+        # By IP, by a name the certificate holds, and by IP checking that
+        # name.
+        for address, tls in [
+                (server.address, {}),
+                ("localhost:" + port, {}),
+                (server.address, {"server_name": "localhost"})]:
+            with self.subTest(address=address, **tls):
+                info = self.server_info(address, ca_file=ca, **tls)
+                self.assertTrue(info.version, info)
+        self.assertIn("(TLS)", server.log_text())
+        # A plaintext caller is refused.
+        self.assert_unavailable(server.address)
+
+    def test_mutual_tls_needs_the_client_certificate(self):
+        server = self.start(self.pki.mutual_tls_flags())
+        ca = self.pki.path("ca.crt")
+        info = self.server_info(
+            server.address, ca_file=ca,
+            cert_file=self.pki.path("client.crt"),
+            key_file=self.pki.path("client.key"))
+        self.assertTrue(info.version, info)
+        self.assertIn("(mutual TLS)", server.log_text())
+        # Without a client certificate, and in plaintext, it is refused.
+        self.assert_unavailable(server.address, ca_file=ca)
+        self.assert_unavailable(server.address)
 
 
 def main():
