@@ -5,6 +5,8 @@
 // are INVALID_ARGUMENT before any work and even while every slot is busy;
 // unknown enum values are refused; the memory caps fit the server's bound,
 // and a request whose budget does not fit is refused naming the flag.
+#include <signal.h>
+
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -139,6 +141,31 @@ TEST(BoundedRequestTest, ScapStopsWhenTheClientCancels) {
   }
   EXPECT_EQ(reader->Finish().error_code(), grpc::StatusCode::CANCELLED);
   EXPECT_LT(UntilIdle(server, cancelled), absl::Seconds(3));
+}
+
+// SIGTERM used to leave such a Scap running 20 s later; now the drain's end
+// cancels it and the server exits on its own (status 0, not the watchdog).
+TEST(BoundedRequestTest, ScapEndsWithTheServersDrain) {
+  testing::TestServer server({"--drain_seconds=0.5"});
+  ASSERT_TRUE(server.ok());
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() +
+                       std::chrono::seconds(120));
+  auto reader = server.stub().Scap(&context, Runaway());
+  const absl::Time start = absl::Now();
+  while (Metric(server, "kplan_active_searches") != 1 &&
+         absl::Now() - start < absl::Seconds(10)) {
+    std::this_thread::yield();
+  }
+  ASSERT_EQ(Metric(server, "kplan_active_searches"), 1);
+  const absl::Time signalled = absl::Now();
+  EXPECT_EQ(server.process().Stop(SIGTERM), 0) << server.process().Log();
+  // drain + the watchdog's 2 s + signal delivery and teardown.
+  EXPECT_LT(absl::Now() - signalled, absl::Seconds(0.5 + 3));
+  v1::ScapResponse event;
+  while (reader->Read(&event)) {
+  }
+  EXPECT_FALSE(reader->Finish().ok());
 }
 
 // Finding 2: cache keys formatted limits with six significant digits, so a
