@@ -16,13 +16,19 @@ absl::Status Prefixed(const absl::Status& s, absl::string_view prefix) {
 
 absl::Status CheckSize(int64_t states, int64_t actions, int64_t horizon,
                        const ServerLimits& limits, absl::string_view where) {
-  const int64_t size = states * actions * (horizon + 1);
-  if (states > 0 && actions > 0 && horizon >= 0 &&
-      size > limits.max_automaton_size) {
+  if (states <= 0 || actions <= 0 || horizon < 0) return absl::OkStatus();
+  // The product of three request fields can overflow int64: multiply with a
+  // check (an overflow is above any cap).
+  int64_t size = 0;
+  const bool overflow = __builtin_mul_overflow(states, actions, &size) ||
+                        __builtin_mul_overflow(size, horizon + 1, &size);
+  if (overflow || size > limits.max_automaton_size) {
     return absl::InvalidArgumentError(absl::StrFormat(
-        "%s has |S| * |A| * (T + 1) = %d * %d * %d = %d; this server's limit "
+        "%s has |S| * |A| * (T + 1) = %d * %d * %d = %s; this server's limit "
         "(--max_automaton_size) is %d",
-        where, states, actions, horizon + 1, size, limits.max_automaton_size));
+        where, states, actions, horizon + 1,
+        overflow ? std::string("more than 2^63") : absl::StrCat(size),
+        limits.max_automaton_size));
   }
   return absl::OkStatus();
 }

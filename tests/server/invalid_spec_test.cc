@@ -134,6 +134,13 @@ std::vector<Case> Catalogue() {
        },
        kInvalid,
        {"automaton.grid", "max_automaton_size"}},
+      {"grid whose |S| |A| (T + 1) overflows 64 bits (found by fuzzing)",
+       Rpc::kSolve,
+       [](C& c, P&, S&) {
+         c.mutable_automaton()->mutable_grid()->set_size(2000000);
+       },
+       kInvalid,
+       {"automaton.grid", "more than 2^63", "max_automaton_size"}},
       {"huge horizon",
        Rpc::kSolve,
        [](C& c, P&, S&) {
