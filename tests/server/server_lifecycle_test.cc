@@ -177,7 +177,9 @@ TEST(ServerLifecycleTest, SigtermCancelsALongSearchAfterTheDrain) {
   absl::Notification in_flight;
   grpc::Status status;
   int64_t events_after_signal = 0;
-  bool got_progress = false;
+  // Atomic: absl::Notification's own ordering is invisible to
+  // ThreadSanitizer (the system abseil is not instrumented).
+  std::atomic<bool> got_progress{false};
   std::atomic<bool> signalled{false};
   std::thread reader([&] {
     auto stream = server.stub().Cops(&context, request);
