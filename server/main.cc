@@ -16,11 +16,13 @@
 #include <atomic>
 #include <cerrno>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <memory>
+#include <mutex>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -34,7 +36,6 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
-#include "absl/synchronization/notification.h"
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
 #include "core/complexity/ctm_table_set.h"
@@ -267,7 +268,13 @@ class Watchdog {
   // From the thread that took the signal.
   void Arm(absl::Duration timeout) {
     thread_ = std::thread([this, timeout] {
-      if (done_.WaitForNotificationWithTimeout(timeout)) return;
+      {
+        std::unique_lock lock(mu_);
+        if (done_cv_.wait_for(lock, absl::ToChronoNanoseconds(timeout),
+                              [this] { return done_; })) {
+          return;
+        }
+      }
       if (server_stopped_.load()) {
         spdlog::warn(
             "the server stopped, its teardown is still running {:.1f} s "
@@ -288,12 +295,20 @@ class Watchdog {
   void ServerStopped() { server_stopped_.store(true); }
   // The process is about to exit on its own.
   void Disarm() {
-    if (!done_.HasBeenNotified()) done_.Notify();
+    {
+      std::lock_guard lock(mu_);
+      done_ = true;
+    }
+    done_cv_.notify_all();
     if (thread_.joinable()) thread_.join();
   }
 
  private:
-  absl::Notification done_;
+  // std types, not absl::Notification: ThreadSanitizer sees only these (the
+  // system abseil is not instrumented).
+  std::mutex mu_;
+  std::condition_variable done_cv_;
+  bool done_ = false;  // guarded by mu_
   std::atomic<bool> server_stopped_{false};
   std::thread thread_;
 };
