@@ -3,15 +3,16 @@ include(GoogleTest)
 # Sanitizer builds (KPLAN_SANITIZE): the runtime options every test runs
 # with; the server and CLI started by a test inherit them. A report exits
 # with 66 (tests/support/server_process.cc fails the test when its server
-# does) and LeakSanitizer runs at exit. Only TSan has suppressions, for
-# uninstrumented system libraries (sanitizers/tsan.supp).
+# does) and LeakSanitizer runs at exit. Suppressions cover system libraries
+# only: uninstrumented ones for TSan (sanitizers/tsan.supp), c-ares's
+# in-flight DNS query at exit for LSan (sanitizers/lsan.supp).
 set(KPLAN_SANITIZER_EXIT_CODE 66)
 set(KPLAN_SANITIZER_ENV "")
 if(KPLAN_SANITIZE)
   set(code ${KPLAN_SANITIZER_EXIT_CODE})
   set(KPLAN_SANITIZER_ENV
     "ASAN_OPTIONS=halt_on_error=1:exitcode=${code}:detect_leaks=1:strict_init_order=1:check_initialization_order=1"
-    "LSAN_OPTIONS=exitcode=${code}"
+    "LSAN_OPTIONS=exitcode=${code}:suppressions=${CMAKE_CURRENT_SOURCE_DIR}/sanitizers/lsan.supp"
     "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1:exitcode=${code}"
     "TSAN_OPTIONS=halt_on_error=1:exitcode=${code}:second_deadlock_stack=1:suppressions=${CMAKE_CURRENT_SOURCE_DIR}/sanitizers/tsan.supp")
 endif()
