@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <fstream>
 #include <limits>
 #include <string>
 #include <thread>
@@ -19,6 +20,7 @@
 #include "core/complexity/bdm.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "support/sanitized.h"
 #include "test_server.h"
 
 namespace kplan {
@@ -67,6 +69,20 @@ absl::Duration UntilIdle(testing::TestServer& server, absl::Time since,
   return absl::Now() - since;
 }
 
+// The server process's peak resident memory (VmHWM), in bytes.
+int64_t PeakRss(testing::TestServer& server) {
+  std::ifstream in(absl::StrCat("/proc/", server.process().pid(), "/status"));
+  std::string key;
+  while (in >> key) {
+    if (key == "VmHWM:") {
+      int64_t kib = 0;
+      in >> kib;
+      return kib * 1024;
+    }
+  }
+  return -1;
+}
+
 struct ScapRun {
   grpc::Status status;
   v1::ScapResult result;
@@ -104,7 +120,8 @@ v1::ScapRequest Runaway() {
 }
 
 TEST(BoundedRequestTest, ScapStopsAtItsDeadline) {
-  testing::TestServer server({"--max_concurrent_searches=1"});
+  testing::TestServer server(
+      {"--max_concurrent_searches=1", "--max_memory_bytes=268435456"});
   ASSERT_TRUE(server.ok());
   const absl::Time start = absl::Now();
   ScapRun run = RunScap(server, Runaway(), /*timeout_ms=*/500);
@@ -113,6 +130,12 @@ TEST(BoundedRequestTest, ScapStopsAtItsDeadline) {
   // Generous: the work stops within a poll interval of the deadline; before,
   // it ran on for tens of seconds.
   EXPECT_LT(UntilIdle(server, start), absl::Seconds(3));
+  // Its memory stayed within its budget (256 MiB) over the server's
+  // baseline (tables, gRPC); before, it grew past 7 GB. Sanitizers' shadow
+  // memory and quarantine make RSS meaningless there.
+  if (!testing::kSanitized) {
+    EXPECT_LT(PeakRss(server), int64_t{640} << 20);
+  }
   // The one slot is free again: the same kind of request is admitted.
   v1::ScapRequest small;
   *small.mutable_automaton() = Room(6);

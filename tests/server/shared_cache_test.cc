@@ -5,6 +5,7 @@
 #include "server/shared_cache.h"
 
 #include <atomic>
+#include <cmath>
 #include <condition_variable>
 #include <mutex>
 #include <string>
@@ -14,6 +15,7 @@
 #include "absl/status/status.h"
 #include "absl/time/clock.h"
 #include "gtest/gtest.h"
+#include "server/cache_key.h"
 
 namespace kplan::server {
 namespace {
@@ -251,6 +253,21 @@ TEST(SharedCacheTest, ComputationChargesTheCallerUntilCached) {
       Length);
   ASSERT_TRUE(fits.ok());
   EXPECT_EQ(roomy.charged(), 0);
+}
+
+// Cache keys: doubles by their bits (limits and margins one ulp apart are
+// different keys), strings length-prefixed (no separator can be forged).
+TEST(CacheKeyTest, DoublesOneUlpApartAndStringsDoNotCollide) {
+  const double v = 23.963773958375796;
+  EXPECT_NE(CacheKey("admissible").Add(v).str(),
+            CacheKey("admissible").Add(std::nextafter(v, 0.0)).str());
+  EXPECT_NE(CacheKey("m").Add("search").Add(2.0).str(),
+            CacheKey("m").Add("search").Add(std::nextafter(2.0, 3.0)).str());
+  EXPECT_EQ(CacheKey("k").Add(v).str(), CacheKey("k").Add(v).str());
+  EXPECT_NE(CacheKey("k").Add("a|b").Add("c").str(),
+            CacheKey("k").Add("a").Add("b|c").str());
+  EXPECT_NE(CacheKey("k").Add(int64_t{12}).str(),
+            CacheKey("k").Add("12").str());
 }
 
 }  // namespace
