@@ -83,6 +83,16 @@ int64_t PeakRss(testing::TestServer& server) {
   return -1;
 }
 
+// Waits (polling the gauge, at most 10 s) until one search runs.
+bool UntilActive(testing::TestServer& server) {
+  const absl::Time start = absl::Now();
+  while (Metric(server, "kplan_active_searches") != 1 &&
+         absl::Now() - start < absl::Seconds(10)) {
+    std::this_thread::yield();
+  }
+  return Metric(server, "kplan_active_searches") == 1;
+}
+
 struct ScapRun {
   grpc::Status status;
   v1::ScapResult result;
@@ -151,12 +161,7 @@ TEST(BoundedRequestTest, ScapStopsWhenTheClientCancels) {
   grpc::ClientContext context;
   auto reader = server.stub().Scap(&context, Runaway());
   // Wait until the server runs it (the gauge), then cancel.
-  const absl::Time start = absl::Now();
-  while (Metric(server, "kplan_active_searches") != 1 &&
-         absl::Now() - start < absl::Seconds(10)) {
-    std::this_thread::yield();
-  }
-  ASSERT_EQ(Metric(server, "kplan_active_searches"), 1);
+  ASSERT_TRUE(UntilActive(server));
   const absl::Time cancelled = absl::Now();
   context.TryCancel();
   v1::ScapResponse event;
@@ -175,12 +180,7 @@ TEST(BoundedRequestTest, ScapEndsWithTheServersDrain) {
   context.set_deadline(std::chrono::system_clock::now() +
                        std::chrono::seconds(120));
   auto reader = server.stub().Scap(&context, Runaway());
-  const absl::Time start = absl::Now();
-  while (Metric(server, "kplan_active_searches") != 1 &&
-         absl::Now() - start < absl::Seconds(10)) {
-    std::this_thread::yield();
-  }
-  ASSERT_EQ(Metric(server, "kplan_active_searches"), 1);
+  ASSERT_TRUE(UntilActive(server));
   const absl::Time signalled = absl::Now();
   EXPECT_EQ(server.process().Stop(SIGTERM), 0) << server.process().Log();
   // drain + the watchdog's 2 s + signal delivery and teardown.
