@@ -120,6 +120,11 @@ absl::StatusOr<GridSpec> ToGridSpec(const v1::GridWorld& proto) {
       !s.ok()) {
     return s;
   }
+  if (absl::Status s =
+          CheckEnum(proto.goal_position(), "automaton.grid.goal_position");
+      !s.ok()) {
+    return s;
+  }
   const GridActions actions = ToCore(proto.actions());
   GridSpec spec;
   switch (proto.preset()) {
@@ -147,7 +152,19 @@ absl::StatusOr<GridSpec> ToGridSpec(const v1::GridWorld& proto) {
   if (proto.has_width()) spec.width = proto.width();
   if (proto.has_height()) spec.height = proto.height();
   if (proto.has_start()) spec.start = ToCore(proto.start());
-  if (proto.goals_size() > 0) {
+  if (proto.goal_position() != v1::GRID_GOAL_POSITION_UNSPECIFIED) {
+    if (proto.goals_size() > 0) {
+      return absl::InvalidArgumentError(absl::StrFormat(
+          "automaton.grid: give goals or goal_position, not both (got %d "
+          "goals and goal_position %s)",
+          proto.goals_size(),
+          v1::GridGoalPosition_Name(proto.goal_position())));
+    }
+    // Of the room as sized above: a preset's, or the request's overrides.
+    spec.goals = {proto.goal_position() == v1::GRID_GOAL_POSITION_CORNER
+                      ? Cell{spec.width, spec.height}
+                      : Cell{(spec.width + 1) / 2, (spec.height + 1) / 2}};
+  } else if (proto.goals_size() > 0) {
     spec.goals.clear();
     for (const v1::Cell& c : proto.goals()) spec.goals.push_back(ToCore(c));
   } else if (proto.preset() == v1::GRID_PRESET_UNSPECIFIED) {
@@ -163,6 +180,111 @@ absl::StatusOr<GridSpec> ToGridSpec(const v1::GridWorld& proto) {
         "automaton.grid.horizon is required without a preset");
   }
   return spec;
+}
+
+namespace {
+
+// Cells of the room that are obstacles, index = state.
+std::vector<bool> BlockedCells(const GridSpec& grid) {
+  std::vector<bool> blocked(static_cast<size_t>(grid.width) * grid.height);
+  for (const Cell& o : grid.obstacles) blocked[GridState(grid, o)] = true;
+  return blocked;
+}
+
+absl::StatusOr<int64_t> CellState(const ResolvedAutomaton& automaton,
+                                  const std::vector<bool>& blocked,
+                                  const v1::Cell& cell, absl::string_view field,
+                                  absl::string_view state_field) {
+  if (!automaton.grid.has_value()) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "%s = (%d,%d) needs a grid world (automaton.grid); an inline "
+        "automaton takes %s",
+        field, cell.x(), cell.y(), state_field));
+  }
+  const GridSpec& grid = *automaton.grid;
+  if (cell.x() < 1 || cell.x() > grid.width || cell.y() < 1 ||
+      cell.y() > grid.height) {
+    return absl::InvalidArgumentError(
+        absl::StrFormat("%s must lie in the %dx%d room (1-based), got (%d,%d)",
+                        field, grid.width, grid.height, cell.x(), cell.y()));
+  }
+  const StateId state = GridState(grid, ToCore(cell));
+  if (blocked[state]) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "%s = (%d,%d) is an obstacle", field, cell.x(), cell.y()));
+  }
+  return state;
+}
+
+}  // namespace
+
+absl::StatusOr<int64_t> ResolveStart(const ResolvedAutomaton& automaton,
+                                     std::optional<int32_t> state,
+                                     const v1::Cell* cell,
+                                     absl::string_view state_field,
+                                     absl::string_view cell_field) {
+  if (state.has_value() && cell != nullptr) {
+    return absl::InvalidArgumentError(
+        absl::StrFormat("give %s or %s, not both (got %d and (%d,%d))",
+                        state_field, cell_field, *state, cell->x(), cell->y()));
+  }
+  if (cell != nullptr) {
+    const std::vector<bool> blocked = automaton.grid.has_value()
+                                          ? BlockedCells(*automaton.grid)
+                                          : std::vector<bool>();
+    return CellState(automaton, blocked, *cell, cell_field, state_field);
+  }
+  const Automaton& m = *automaton.automaton;
+  if (!state.has_value()) return m.start_state();
+  if (absl::Status s = m.CheckStart(*state, std::string(state_field).c_str());
+      !s.ok()) {
+    return s;
+  }
+  return *state;
+}
+
+absl::StatusOr<std::vector<int32_t>> ResolveStarts(
+    const ResolvedAutomaton& automaton,
+    const google::protobuf::RepeatedField<int32_t>& states,
+    const google::protobuf::RepeatedPtrField<v1::Cell>& cells) {
+  if (!states.empty() && !cells.empty()) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "give start_states or start_cells, not both (got %d and %d)",
+        states.size(), cells.size()));
+  }
+  const Automaton& m = *automaton.automaton;
+  std::vector<int32_t> out;
+  out.reserve(states.size() + cells.size());
+  for (int i = 0; i < states.size(); ++i) {
+    if (absl::Status s = m.CheckStart(
+            states[i], absl::StrFormat("start_states[%d]", i).c_str());
+        !s.ok()) {
+      return s;
+    }
+    out.push_back(states[i]);
+  }
+  // One obstacle map for all cells: a request may carry many.
+  const std::vector<bool> blocked = automaton.grid.has_value() && !cells.empty()
+                                        ? BlockedCells(*automaton.grid)
+                                        : std::vector<bool>();
+  for (int i = 0; i < cells.size(); ++i) {
+    absl::StatusOr<int64_t> state =
+        CellState(automaton, blocked, cells[i],
+                  absl::StrFormat("start_cells[%d]", i), "start_states");
+    if (!state.ok()) return state.status();
+    out.push_back(static_cast<int32_t>(*state));
+  }
+  if (out.empty()) out.push_back(static_cast<int32_t>(m.start_state()));
+  return out;
+}
+
+void AppendStateCells(const GridSpec& grid,
+                      google::protobuf::RepeatedPtrField<v1::Cell>* out) {
+  const int64_t states = int64_t{grid.width} * grid.height;
+  out->Reserve(static_cast<int>(states));
+  for (int64_t s = 0; s < states; ++s) {
+    *out->Add() = ToProto(GridCell(grid, static_cast<StateId>(s)));
+  }
 }
 
 absl::StatusOr<ResolvedAutomaton> ResolveAutomaton(const v1::Automaton& proto,

@@ -10,8 +10,10 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
 #include "core/automaton/automaton.h"
 #include "core/automaton/grid_world.h"
 #include "kplan/v1/automaton.pb.h"
@@ -33,6 +35,29 @@ absl::StatusOr<ResolvedAutomaton> ResolveAutomaton(const v1::Automaton& proto,
 
 // The grid spec a GridWorld message describes (preset plus overrides).
 absl::StatusOr<GridSpec> ToGridSpec(const v1::GridWorld& proto);
+
+// The start state a request asks for: `state` (a state index, when set) or,
+// for grid worlds, `cell` (when set); neither: the automaton's start. The
+// server owns the numbering of cells, so callers never compute it.
+// INVALID_ARGUMENT naming the field and value when both are set, when a cell
+// is given for an automaton that is not a grid world, when the cell lies
+// outside the room or on an obstacle, or when the state is out of range.
+absl::StatusOr<int64_t> ResolveStart(const ResolvedAutomaton& automaton,
+                                     std::optional<int32_t> state,
+                                     const v1::Cell* cell,
+                                     absl::string_view state_field,
+                                     absl::string_view cell_field);
+
+// SCAP's start states: `states`, or `cells` mapped as above (not both);
+// neither: the automaton's start alone.
+absl::StatusOr<std::vector<int32_t>> ResolveStarts(
+    const ResolvedAutomaton& automaton,
+    const google::protobuf::RepeatedField<int32_t>& states,
+    const google::protobuf::RepeatedPtrField<v1::Cell>& cells);
+
+// Cells of states 0..width*height-1, index = state (for drawing values).
+void AppendStateCells(const GridSpec& grid,
+                      google::protobuf::RepeatedPtrField<v1::Cell>* out);
 
 v1::Cell ToProto(Cell cell);
 // The grid as built: every field explicit, no preset.

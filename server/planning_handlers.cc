@@ -22,15 +22,21 @@
 namespace kplan::server {
 namespace {
 
-// A start state given by the request, or the automaton's.
-absl::StatusOr<int64_t> StartState(const ResolvedAutomaton& automaton, bool has,
-                                   int32_t start) {
-  if (!has) return automaton.automaton->start_state();
-  if (absl::Status s = automaton.automaton->CheckStart(start, "start_state");
-      !s.ok()) {
-    return s;
-  }
-  return start;
+// The request's start_state or start_cell (null when unset).
+template <typename Request>
+std::optional<int32_t> StartStateField(const Request& request) {
+  if (!request.has_start_state()) return std::nullopt;
+  return request.start_state();
+}
+template <typename Request>
+const v1::Cell* StartCellField(const Request& request) {
+  return request.has_start_cell() ? &request.start_cell() : nullptr;
+}
+
+absl::StatusOr<int64_t> StartState(const ResolvedAutomaton& automaton,
+                                   std::optional<int32_t> state,
+                                   const v1::Cell* cell) {
+  return ResolveStart(automaton, state, cell, "start_state", "start_cell");
 }
 
 // BDM estimator for searches; the table must cover every action.
@@ -69,8 +75,8 @@ struct SearchFields {
   const v1::Automaton* automaton;
   const v1::Estimator* estimator;
   const v1::SearchBudget* budget;
-  bool has_start;
-  int32_t start;
+  std::optional<int32_t> start_state;
+  const v1::Cell* start_cell;  // null when unset
   bool has_interval;
   int32_t interval_ms;
   SearchMode mode;
@@ -99,7 +105,7 @@ absl::StatusOr<ValidSearch> ValidateSearch(ServerState& state,
   if (!interval.ok()) return interval.status();
   out.interval = *interval;
   absl::StatusOr<int64_t> start_state =
-      StartState(out.automaton, f.has_start, f.start);
+      StartState(out.automaton, f.start_state, f.start_cell);
   if (!start_state.ok()) return start_state.status();
   if (f.mode == SearchMode::kPsi) {
     if (absl::Status s =
@@ -200,13 +206,15 @@ grpc::Status HandleSolveOptimal(ServerState& state,
       ResolveAutomaton(request.automaton(), state.limits);
   if (!automaton.ok()) return ToGrpc(automaton.status());
   absl::StatusOr<int64_t> start =
-      StartState(*automaton, request.has_start_state(), request.start_state());
+      StartState(*automaton, StartStateField(request), StartCellField(request));
   if (!start.ok()) return ToGrpc(start.status());
   const Automaton& m = *automaton->automaton;
   const int64_t states = m.num_states();
   if (absl::Status s = CheckResponseBytes(
           256 + GridBytes(automaton->grid) +
-              (request.include_values() ? states * 9 : 0) +
+              (request.include_values()
+                   ? states * (9 + (automaton->grid ? kCellBytes : 0))
+                   : 0) +
               (request.include_optimal_actions()
                    ? int64_t{m.steps()} * states * 10
                    : 0),
@@ -247,6 +255,10 @@ grpc::Status HandleSolveOptimal(ServerState& state,
   }
   if (automaton->grid.has_value()) {
     *response->mutable_grid() = ToProto(*automaton->grid);
+    *response->mutable_start_cell() = ToProto(GridCell(*automaton->grid, s0));
+    if (request.include_values()) {
+      AppendStateCells(*automaton->grid, response->mutable_state_cells());
+    }
   }
   log.Add("states", m.num_states());
   log.Add("horizon", m.horizon());
@@ -267,8 +279,8 @@ grpc::Status HandleCops(ServerState& state, grpc::ServerContext* context,
   absl::StatusOr<ValidSearch> valid = ValidateSearch(
       state, context,
       SearchFields{&request.automaton(), &request.estimator(),
-                   &request.budget(), request.has_start_state(),
-                   request.start_state(), request.has_progress_interval_ms(),
+                   &request.budget(), StartStateField(request),
+                   StartCellField(request), request.has_progress_interval_ms(),
                    request.progress_interval_ms(), mode, 0.0,
                    request.include_action_names()});
   if (!valid.ok()) return ToGrpc(valid.status());
@@ -283,8 +295,8 @@ grpc::Status HandlePlan(ServerState& state, grpc::ServerContext* context,
   absl::StatusOr<ValidSearch> valid = ValidateSearch(
       state, context,
       SearchFields{&request.automaton(), &request.estimator(),
-                   &request.budget(), request.has_start_state(),
-                   request.start_state(), request.has_progress_interval_ms(),
+                   &request.budget(), StartStateField(request),
+                   StartCellField(request), request.has_progress_interval_ms(),
                    request.progress_interval_ms(), SearchMode::kPsi,
                    request.beta(), request.include_action_names()});
   if (!valid.ok()) return ToGrpc(valid.status());

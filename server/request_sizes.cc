@@ -34,7 +34,7 @@ int64_t RunBytes(const Automaton& automaton, bool grid, bool names) {
   }
   // Packed action indices (< 64: one byte), one digit each, states.
   int64_t bytes = 256 + steps * 2 + (steps + 1) * kVarint32;
-  if (grid) bytes += (steps + 1) * (2 + 2 * (1 + kVarint32));
+  if (grid) bytes += (steps + 1) * kCellBytes;
   if (names) bytes += steps * (kFieldOverhead + longest_name);
   return bytes;
 }

@@ -15,6 +15,9 @@
 
 namespace kplan::server {
 
+// Upper bound of one Cell in a repeated field: tag, length, two varints.
+inline constexpr int64_t kCellBytes = 2 + 2 * (1 + 5);
+
 // Bytes the automaton's transition and reward tables hold.
 int64_t AutomatonBytes(const Automaton& automaton);
 

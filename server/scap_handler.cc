@@ -123,18 +123,10 @@ absl::StatusOr<ValidScap> Validate(const ServerState& state,
         out.budget.max_memory_bytes, AutomatonBytes(m)));
   }
 
-  out.starts.assign(request.start_states().begin(),
-                    request.start_states().end());
-  if (out.starts.empty()) {
-    out.starts.push_back(static_cast<int32_t>(m.start_state()));
-  }
-  for (size_t i = 0; i < out.starts.size(); ++i) {
-    if (absl::Status s = m.CheckStart(
-            out.starts[i], absl::StrFormat("start_states[%d]", i).c_str());
-        !s.ok()) {
-      return s;
-    }
-  }
+  absl::StatusOr<std::vector<int32_t>> starts = ResolveStarts(
+      out.automaton, request.start_states(), request.start_cells());
+  if (!starts.ok()) return starts.status();
+  out.starts = *std::move(starts);
 
   if (out.hard) {
     const v1::ScapHard& hard = request.hard();
@@ -188,7 +180,9 @@ absl::StatusOr<ValidScap> Validate(const ServerState& state,
   const int64_t result_bytes =
       512 + GridBytes(out.automaton.grid) + ActionNamesBytes(m) +
       int64_t{stages} * 20 +
-      (request.include_values() ? int64_t{m.num_states()} * 9 : 0) +
+      (request.include_values()
+           ? int64_t{m.num_states()} * (9 + (grid ? kCellBytes : 0))
+           : 0) +
       static_cast<int64_t>(out.starts.size()) *
           (RunBytes(m, grid, request.include_action_names()) +
            int64_t{stages} * 9);
@@ -284,6 +278,10 @@ grpc::Status HandleScap(ServerState& state, grpc::ServerContext* context,
   for (int32_t start : valid->starts) {
     v1::ScapPlan* plan = result->add_plans();
     plan->set_start_state(start);
+    if (valid->automaton.grid.has_value()) {
+      *plan->mutable_start_cell() = ToProto(
+          GridCell(*valid->automaton.grid, static_cast<StateId>(start)));
+    }
     absl::StatusOr<ScapPlan> extracted = solution->Extract(
         m, *valid->estimator.bdm, static_cast<StateId>(start));
     if (!extracted.ok()) {
@@ -312,6 +310,9 @@ grpc::Status HandleScap(ServerState& state, grpc::ServerContext* context,
   }
   if (valid->automaton.grid.has_value()) {
     *result->mutable_grid() = ToProto(*valid->automaton.grid);
+    if (request.include_values()) {
+      AppendStateCells(*valid->automaton.grid, result->mutable_state_cells());
+    }
   }
   result->set_elapsed_seconds(absl::ToDoubleSeconds(absl::Now() - start_time));
   writer->Write(final_event);

@@ -87,6 +87,8 @@ grpc::Status StreamSearch(grpc::ServerContext* context, PlanSearch& search,
     summary->set_bytes_per_node(static_cast<int64_t>(search.bytes_per_node()));
     if (automaton.grid.has_value()) {
       *summary->mutable_grid() = ToProto(*automaton.grid);
+      *summary->mutable_start_cell() =
+          ToProto(GridCell(*automaton.grid, search.start_state()));
     }
     for (const std::string& name : automaton.automaton->action_names()) {
       summary->add_action_names(name);

@@ -1,6 +1,7 @@
 // SolveOptimal, Cops, Plan and Scap against a real kplan-server over
 // loopback, through the generated stub.
 #include <cmath>
+#include <functional>
 #include <set>
 #include <thread>
 
@@ -505,6 +506,221 @@ TEST_F(PlanningRpcTest, ConcurrentIdenticalScapComputeTheSetsOnce) {
   EXPECT_GE(count(after, "admissible_sets", "hit") -
                 count(before, "admissible_sets", "hit"),
             4);
+}
+
+// The server owns the numbering of cells: callers give start cells and
+// read cells back, and never compute a state from a cell.
+TEST_F(PlanningRpcTest, StartCellsAreMappedByTheServer) {
+  v1::CopsRequest request;
+  *request.mutable_automaton() = Room(4);
+  *request.mutable_estimator() = Bdm();
+  request.mutable_start_cell()->set_x(2);
+  request.mutable_start_cell()->set_y(1);
+  request.mutable_budget()->set_max_results(3);
+  CopsRun run = Cops(request);
+  ASSERT_TRUE(run.status.ok()) << run.status.error_message();
+  ASSERT_FALSE(run.solutions.empty());
+  EXPECT_EQ(run.summary.start_cell().x(), 2);
+  EXPECT_EQ(run.summary.start_cell().y(), 1);
+  for (const v1::Solution& s : run.solutions) {
+    ASSERT_GT(s.cells_size(), 0);
+    EXPECT_EQ(s.cells(0).x(), 2);
+    EXPECT_EQ(s.cells(0).y(), 1);
+    EXPECT_EQ(s.states(0), run.summary.start_state());
+  }
+  // One step nearer the goal than (1,1): 5 moves fill T + 1 = 6 steps, so
+  // the first optimal sequence gets reward 2 (it waits on the goal).
+  EXPECT_EQ(run.summary.optimal_reward(), 2);
+}
+
+TEST_F(PlanningRpcTest, StartCellErrorsNameTheFieldAndValue) {
+  struct Case {
+    std::function<void(v1::CopsRequest*)> edit;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {[](v1::CopsRequest* r) {
+         r->set_start_state(0);
+         r->mutable_start_cell()->set_x(1);
+         r->mutable_start_cell()->set_y(1);
+       },
+       "give start_state or start_cell, not both"},
+      {[](v1::CopsRequest* r) {
+         r->mutable_start_cell()->set_x(5);
+         r->mutable_start_cell()->set_y(1);
+       },
+       "start_cell must lie in the 4x4 room (1-based), got (5,1)"},
+      {[](v1::CopsRequest* r) {
+         r->mutable_start_cell()->set_x(0);
+         r->mutable_start_cell()->set_y(-3);
+       },
+       "got (0,-3)"},
+      {[](v1::CopsRequest* r) {
+         v1::Cell* o = r->mutable_automaton()->mutable_grid()->add_obstacles();
+         o->set_x(2);
+         o->set_y(2);
+         r->mutable_start_cell()->set_x(2);
+         r->mutable_start_cell()->set_y(2);
+       },
+       "start_cell = (2,2) is an obstacle"},
+      {[](v1::CopsRequest* r) {
+         v1::InlineAutomaton* m = r->mutable_automaton()->mutable_inline_();
+         m->set_num_states(1);
+         m->add_action_names("a");
+         m->set_horizon(0);
+         m->add_next()->add_states(0);
+         m->add_reward()->add_values(0);
+         r->mutable_start_cell()->set_x(1);
+         r->mutable_start_cell()->set_y(1);
+       },
+       "start_cell = (1,1) needs a grid world"},
+  };
+  for (const Case& c : cases) {
+    v1::CopsRequest request;
+    *request.mutable_automaton() = Room(4);
+    *request.mutable_estimator() = Bdm();
+    c.edit(&request);
+    CopsRun run = Cops(request);
+    EXPECT_EQ(run.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT)
+        << c.message;
+    EXPECT_THAT(run.status.error_message(), HasSubstr(c.message));
+  }
+}
+
+TEST_F(PlanningRpcTest, ScapStartCellsGivePlansInOrderWithTheirCells) {
+  v1::ScapRequest request;
+  *request.mutable_automaton() = Room(4);
+  *request.mutable_estimator() = Bdm(6);
+  request.set_stage_length(6);
+  request.mutable_hard()->add_limits(INFINITY);
+  request.set_include_values(true);
+  for (auto [x, y] : {std::pair{3, 1}, std::pair{1, 4}, std::pair{1, 1}}) {
+    v1::Cell* c = request.add_start_cells();
+    c->set_x(x);
+    c->set_y(y);
+  }
+  grpc::ClientContext context;
+  auto reader = server_->stub().Scap(&context, request);
+  v1::ScapResponse event;
+  v1::ScapResult result;
+  while (reader->Read(&event)) {
+    if (event.has_result()) result = event.result();
+  }
+  ASSERT_TRUE(reader->Finish().ok());
+  ASSERT_EQ(result.plans_size(), 3);
+  for (int i = 0; i < 3; ++i) {
+    const v1::ScapPlan& plan = result.plans(i);
+    EXPECT_EQ(plan.start_cell().x(), request.start_cells(i).x());
+    EXPECT_EQ(plan.start_cell().y(), request.start_cells(i).y());
+    ASSERT_GT(plan.cells_size(), 0);
+    EXPECT_EQ(plan.cells(0).x(), plan.start_cell().x());
+    EXPECT_EQ(plan.cells(0).y(), plan.start_cell().y());
+    // state_cells maps the plan's start state back to its cell.
+    ASSERT_LT(plan.start_state(), result.state_cells_size());
+    EXPECT_EQ(result.state_cells(plan.start_state()).x(),
+              plan.start_cell().x());
+    EXPECT_EQ(result.state_cells(plan.start_state()).y(),
+              plan.start_cell().y());
+  }
+  EXPECT_EQ(result.state_cells_size(), 16);
+  EXPECT_EQ(result.values_size(), 16);
+
+  request.add_start_states(0);
+  grpc::ClientContext both;
+  auto refused = server_->stub().Scap(&both, request);
+  while (refused->Read(&event)) {
+  }
+  const grpc::Status status = refused->Finish();
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(status.error_message(),
+              HasSubstr("give start_states or start_cells, not both"));
+}
+
+TEST_F(PlanningRpcTest, SolveOptimalStateCellsCoverTheRoomOnce) {
+  v1::SolveOptimalRequest request;
+  *request.mutable_automaton() = Room(5);
+  request.mutable_automaton()->mutable_grid()->set_width(3);
+  request.mutable_automaton()->mutable_grid()->set_goal_position(
+      v1::GRID_GOAL_POSITION_CORNER);
+  request.mutable_start_cell()->set_x(3);
+  request.mutable_start_cell()->set_y(2);
+  request.set_include_values(true);
+  v1::SolveOptimalResponse response;
+  grpc::ClientContext context;
+  const grpc::Status status =
+      server_->stub().SolveOptimal(&context, request, &response);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  EXPECT_EQ(response.start_cell().x(), 3);
+  EXPECT_EQ(response.start_cell().y(), 2);
+  ASSERT_EQ(response.state_cells_size(), 15);
+  std::set<std::pair<int, int>> seen;
+  for (const v1::Cell& c : response.state_cells()) {
+    EXPECT_GE(c.x(), 1);
+    EXPECT_LE(c.x(), 3);
+    EXPECT_GE(c.y(), 1);
+    EXPECT_LE(c.y(), 5);
+    seen.insert({c.x(), c.y()});
+  }
+  EXPECT_EQ(seen.size(), 15u);
+  const v1::Cell& start = response.state_cells(response.start_state());
+  EXPECT_EQ(start.x(), 3);
+  EXPECT_EQ(start.y(), 2);
+}
+
+TEST_F(PlanningRpcTest, GoalPositionIsPlacedInTheRoomAsSized) {
+  struct Case {
+    v1::GridGoalPosition position;
+    int width, height;
+    v1::Cell goal;
+  };
+  auto cell = [](int x, int y) {
+    v1::Cell c;
+    c.set_x(x);
+    c.set_y(y);
+    return c;
+  };
+  for (const Case& c :
+       {Case{v1::GRID_GOAL_POSITION_CORNER, 5, 3, cell(5, 3)},
+        Case{v1::GRID_GOAL_POSITION_CENTER, 5, 3, cell(3, 2)},
+        Case{v1::GRID_GOAL_POSITION_CENTER, 4, 6, cell(2, 3)}}) {
+    v1::SolveOptimalRequest request;
+    v1::GridWorld* grid = request.mutable_automaton()->mutable_grid();
+    grid->set_width(c.width);
+    grid->set_height(c.height);
+    grid->set_horizon(8);
+    grid->set_actions(v1::GRID_ACTION_SET_FOUR);
+    grid->set_goal_position(c.position);
+    v1::SolveOptimalResponse response;
+    grpc::ClientContext context;
+    ASSERT_TRUE(
+        server_->stub().SolveOptimal(&context, request, &response).ok());
+    ASSERT_EQ(response.grid().goals_size(), 1);
+    EXPECT_EQ(response.grid().goals(0).x(), c.goal.x());
+    EXPECT_EQ(response.grid().goals(0).y(), c.goal.y());
+    EXPECT_EQ(response.grid().goal_position(),
+              v1::GRID_GOAL_POSITION_UNSPECIFIED);
+  }
+  // A preset's room: EVAL2 is 60 x 60, the corner (60,60) and the centre
+  // (30,30) without the caller knowing the size.
+  v1::SolveOptimalRequest preset;
+  v1::GridWorld* grid = preset.mutable_automaton()->mutable_grid();
+  grid->set_preset(v1::GRID_PRESET_EVAL2_CORNER);
+  grid->set_actions(v1::GRID_ACTION_SET_FOUR);
+  grid->set_goal_position(v1::GRID_GOAL_POSITION_CENTER);
+  v1::SolveOptimalResponse response;
+  grpc::ClientContext context;
+  ASSERT_TRUE(server_->stub().SolveOptimal(&context, preset, &response).ok());
+  ASSERT_EQ(response.grid().goals_size(), 1);
+  EXPECT_EQ(response.grid().goals(0).x(), 30);
+  EXPECT_EQ(response.grid().goals(0).y(), 30);
+
+  *grid->add_goals() = cell(2, 2);
+  grpc::ClientContext both;
+  const grpc::Status status =
+      server_->stub().SolveOptimal(&both, preset, &response);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(status.error_message(),
+              HasSubstr("give goals or goal_position, not both"));
 }
 
 TEST_F(PlanningRpcTest, MetricsCountRequestsByMethodAndCode) {
