@@ -16,9 +16,12 @@ BUILD=(
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
   libabsl-dev libspdlog-dev prometheus-cpp-dev
 )
+# python3-venv, -pip, -setuptools and -wheel: the Python caller installs
+# as a package (pip install --no-build-isolation client/python, in a venv).
 TEST=(
   git libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-yaml python3-grpcio python3-protobuf nodejs openssl
+  python3-venv python3-pip python3-setuptools python3-wheel
 )
 FUZZ=(clang-14 libclang-rt-14-dev libfuzzer-14-dev)
 PACKAGES=("${BUILD[@]}" "${TEST[@]}")

@@ -1,7 +1,8 @@
-# Callers in other languages (client/python, client/node), each tested
-# against a real kplan-server on a free loopback port. A test exits 77
-# (reported as skipped) when no alphabet-4 CTM table is available: neither
-# in the server's default directory (KPLAN_CTM_DIR, data/ctm) nor in
+# Callers in other languages (client/python, client/node), each installed
+# as a package into a temp environment (a venv; an npm project) and tested
+# from there against a real kplan-server on a free loopback port. A test
+# exits 77 (reported as skipped) when no alphabet-4 CTM table is available:
+# neither in the server's default directory (KPLAN_CTM_DIR, data/ctm) nor in
 # $KPLAN_SHARED_DIR/ctm.
 # Their TLS cases make certificates with the openssl command at test time
 # and are skipped when it is not on PATH.
@@ -9,7 +10,10 @@
 set(KPLAN_CALLERS_PYTHON /usr/bin/python3 CACHE FILEPATH
     "Python for the Python caller: the system python3, where the Debian packages python3-grpcio and python3-protobuf install")
 
-# --- Python: stubs generated from proto/ at build time (not committed) ----
+# --- Python: the package kplan-client, installed into a temp venv ---------
+# The test installs client/python with pip (its build step generates the
+# kplan.v1 modules with protoc and grpc_python_plugin, the ones the C++
+# build uses), then runs against the installed package.
 if(TARGET protobuf::protoc)
   set(callers_protoc $<TARGET_FILE:protobuf::protoc>)
 else()
@@ -21,33 +25,15 @@ else()
   find_program(callers_python_plugin grpc_python_plugin REQUIRED)
 endif()
 
-set(callers_stubs ${CMAKE_CURRENT_BINARY_DIR}/python)
-set(callers_protos "")
-set(callers_stub_files "")
-foreach(name automaton complexity planning planner)
-  list(APPEND callers_protos ${KPLAN_SOURCE_DIR}/proto/kplan/v1/${name}.proto)
-  list(APPEND callers_stub_files
-    ${callers_stubs}/kplan/v1/${name}_pb2.py
-    ${callers_stubs}/kplan/v1/${name}_pb2_grpc.py)
-endforeach()
-add_custom_command(OUTPUT ${callers_stub_files}
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${callers_stubs}
-  COMMAND ${callers_protoc} -I ${KPLAN_SOURCE_DIR}/proto
-          --python_out=${callers_stubs} --grpc_python_out=${callers_stubs}
-          --plugin=protoc-gen-grpc_python=${callers_python_plugin}
-          ${callers_protos}
-  DEPENDS ${callers_protos}
-  COMMENT "Generating the Python stubs of kplan.v1")
-add_custom_target(kplan_python_stubs ALL DEPENDS ${callers_stub_files})
-
 add_test(NAME python_callers
   COMMAND ${KPLAN_CALLERS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python_callers_test.py
           --server=$<TARGET_FILE:kplan-server>
-          --stubs=${callers_stubs}
           --client=${KPLAN_SOURCE_DIR}/client/python
+          --proto=${KPLAN_SOURCE_DIR}/proto
           --project_ctm=${KPLAN_CTM_DIR}
           --shared=${KPLAN_SHARED_DIR})
 set_tests_properties(python_callers PROPERTIES
+  ENVIRONMENT "PROTOC=${callers_protoc};GRPC_PYTHON_PLUGIN=${callers_python_plugin}"
   SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS callers)
 
 # --- Node: @grpc/grpc-js + @grpc/proto-loader from npm ---------------------

@@ -1,14 +1,31 @@
-"""The Python caller (client/python) against a real kplan-server.
+"""The Python caller (client/python), installed as a package, against a real
+kplan-server.
 
-    /usr/bin/python3 python_callers_test.py --server=BIN --stubs=DIR \\
-        --client=client/python --project_ctm=data/ctm --shared=../shared
+    /usr/bin/python3 python_callers_test.py --server=BIN --client=client/python \\
+        --proto=proto --project_ctm=data/ctm --shared=../shared
 
-Starts kplan-server on a free loopback port (--port=0; the port is read from
-its "listening on" line) with the first CTM directory that has an
-alphabet-4 table: the project's tables, else the published ones in
-$KPLAN_SHARED_DIR/ctm (default --shared). Without either it exits 77
-(skipped). Then streams COPS on the paper's small room and checks the
-events, errors and cancellation, and runs client/python/cops_example.py.
+First it installs the package the way its README says, into a fresh
+virtual environment in a temp dir that sees the system's packages
+(python3-grpcio, python3-protobuf, python3-setuptools): `python3 -m venv
+--system-site-packages --without-pip ENV`, then `ENV/bin/python -m pip install
+--no-build-isolation --no-index CHECKOUT/client/python`, where CHECKOUT is a
+private copy of client/python and proto/ (so that the build, which writes
+build/ and *.egg-info beside setup.py, leaves the source tree alone and two
+runs do not meet there). The build step runs protoc with grpc_python_plugin
+($PROTOC, $GRPC_PYTHON_PLUGIN or PATH). Then it runs itself again with that
+environment's python (--installed), which imports kplan_client and kplan.v1
+from the installed package only.
+
+There it checks the package (installed, not imported from the source; a
+module for every .proto with every message; an sdist that carries the
+protos and builds a wheel; a clear error without them), starts kplan-server
+on a free loopback port (--port=0; the port is read from its "listening on"
+line) with the first CTM directory that has an alphabet-4 table: the
+project's tables, else the published ones in $KPLAN_SHARED_DIR/ctm (default
+--shared). Without either it exits 77 (skipped). Then it streams COPS on the
+paper's small room and checks the events, errors and cancellation, and runs
+the installed example (python -m kplan_client.cops_example and the
+kplan-cops-example script).
 
 The TLS cases make a CA, a server certificate (SAN localhost, 127.0.0.1)
 and a client certificate with the openssl command in a temp dir, start a
@@ -18,6 +35,8 @@ answer. They are skipped when openssl is not on PATH.
 """
 
 import argparse
+import glob
+import importlib
 import math
 import os
 import re
@@ -25,9 +44,11 @@ import select
 import shutil
 import subprocess
 import sys
+import tarfile
 import tempfile
 import time
 import unittest
+import zipfile
 
 SKIP = 77
 ARGS = None
@@ -43,8 +64,8 @@ class ServerProcess:
             mode="w+", prefix="kplan-server-", suffix=".log", delete=False)
         self.proc = subprocess.Popen(
             [binary, "--host=127.0.0.1", "--port=0", "--ctm_dir=" + ctm_dir,
-             "--log_level=info", "--drain_seconds=1"] + extra_flags(binary)
-            + list(flags),
+             "--log_level=info", "--drain_seconds=1"]
+            + extra_flags(binary, ctm_dir) + list(flags),
             stdout=subprocess.PIPE, stderr=self.log)
         # The server prints "kplan-server listening on HOST:PORT" once it
         # serves (tables are loaded before that); other lines may precede it.
@@ -89,13 +110,28 @@ class ServerProcess:
         os.unlink(self.log.name)
 
 
-def extra_flags(binary):
+_HELPFULL = {}
+
+
+def server_flags(binary):
+    """The flags `binary --helpfull` lists (cached)."""
+    if binary not in _HELPFULL:
+        helpfull = subprocess.run([binary, "--helpfull"], capture_output=True,
+                                  text=True, timeout=30).stdout
+        _HELPFULL[binary] = set(re.findall(r"--(\w+)", helpfull))
+    return _HELPFULL[binary]
+
+
+def extra_flags(binary, ctm_dir):
     """Flags for servers that have them: the metrics endpoint, when the
     server has one, is turned off so that servers started at once do not
-    compete for its fixed default port."""
-    helpfull = subprocess.run([binary, "--helpfull"], capture_output=True,
-                              text=True, timeout=30).stdout
-    return ["--metrics_port=-1"] if "--metrics_port" in helpfull else []
+    compete for its fixed default port; a server started without tables
+    (the TLS cases) says that it means to, when it knows the flag."""
+    known = server_flags(binary)
+    flags = ["--metrics_port=-1"] if "metrics_port" in known else []
+    if not ctm_dir and "allow_no_tables" in known:
+        flags.append("--allow_no_tables")
+    return flags
 
 
 class Pki:
@@ -323,13 +359,16 @@ class PythonCallerTest(unittest.TestCase):
                             + SERVER.log_text())
             time.sleep(0.05)
 
+    def run_example(self, command, *flags):
+        return subprocess.run(
+            command + ["--server=" + SERVER.address, "--table=" + TABLE]
+            + list(flags), env=child_env(), cwd=ARGS.checkout,
+            capture_output=True, text=True, timeout=120)
+
     def test_example_prints_solutions_as_they_arrive(self):
-        env = dict(os.environ, PYTHONPATH=os.pathsep.join(
-            [ARGS.stubs, ARGS.client]))
-        run = subprocess.run(
-            [sys.executable, os.path.join(ARGS.client, "cops_example.py"),
-             "--server=" + SERVER.address, "--table=" + TABLE, "--k=3"],
-            env=env, capture_output=True, text=True, timeout=120)
+        # The installed module, run with -m.
+        run = self.run_example(
+            [sys.executable, "-m", "kplan_client.cops_example"], "--k=3")
         self.assertEqual(run.returncode, 0, run.stderr)
         lines = run.stdout.splitlines()
         ranks = [l.split()[0] for l in lines if l.startswith("#")]
@@ -338,13 +377,11 @@ class PythonCallerTest(unittest.TestCase):
                         run.stdout)
 
     def test_example_exits_zero_on_a_budget_stop(self):
-        env = dict(os.environ, PYTHONPATH=os.pathsep.join(
-            [ARGS.stubs, ARGS.client]))
-        run = subprocess.run(
-            [sys.executable, os.path.join(ARGS.client, "cops_example.py"),
-             "--server=" + SERVER.address, "--table=" + TABLE, "--size=12",
-             "--mode=exact", "--k=100000", "--max_nodes=5000"],
-            env=env, capture_output=True, text=True, timeout=120)
+        # The console script the package installs.
+        script = os.path.join(sys.prefix, "bin", "kplan-cops-example")
+        run = self.run_example(
+            [script], "--size=12", "--mode=exact", "--k=100000",
+            "--max_nodes=5000")
         self.assertEqual(run.returncode, 0, run.stderr)
         lines = run.stdout.splitlines()
         self.assertTrue(any(l.startswith("#1 ") for l in lines), run.stdout)
@@ -352,6 +389,146 @@ class PythonCallerTest(unittest.TestCase):
             lines[-1].startswith("summary: STOP_REASON_NODE_LIMIT"),
             run.stdout)
         self.assertIn("stopped at its budget", run.stderr)
+
+    def test_example_exits_one_on_an_rpc_error(self):
+        run = subprocess.run(
+            [sys.executable, "-m", "kplan_client.cops_example",
+             "--server=" + SERVER.address, "--table=no-such-table", "--k=3"],
+            env=child_env(), cwd=ARGS.checkout, capture_output=True,
+            text=True, timeout=120)
+        self.assertEqual(run.returncode, 1, run.stdout + run.stderr)
+        self.assertRegex(run.stderr,
+                         r"^cops: INVALID_ARGUMENT: .*estimator\.table")
+
+    def test_connect_and_cops_keyword_arguments(self):
+        # connect() and cops(**kwargs), as the README shows them; a budget
+        # stop ends the loop normally and the stream says so.
+        with kplan_client.connect(SERVER.address, wait_ready=10) as client:
+            stream = client.cops(
+                automaton=kplan_client.eval1_room(12, actions=4), table=TABLE,
+                k=100000, mode="exact", max_nodes=5000, timeout=60)
+            self.assertIsNone(stream.summary)
+            events = list(stream)
+        self.assertEqual(events[-1].kind, "summary")
+        self.assertIs(stream.summary, events[-1].message)
+        self.assertTrue(stream.stopped_on_budget())
+        self.assertEqual(stream.code(), grpc.StatusCode.OK)
+        solutions = [e.message for e in events if e.kind == "solution"]
+        self.assertEqual(stream.summary.progress.solutions, len(solutions))
+        self.assertGreaterEqual(len(solutions), 1)
+
+    def test_cops_takes_a_dict_in_the_json_mapping(self):
+        request = {
+            "automaton": {"grid": {"preset": "GRID_PRESET_EVAL1", "size": 10,
+                                   "actions": "GRID_ACTION_SET_FOUR"}},
+            "estimator": {"kind": "ESTIMATOR_KIND_BDM", "table": TABLE},
+            "budget": {"maxResults": 2},
+        }
+        stream = self.client.cops(request, timeout=60)
+        solutions = stream.solutions()
+        self.assertEqual([s.rank for s in solutions], [1, 2])
+        self.assertFalse(stream.stopped_on_budget())
+        pb = kplan_client.planning_pb2
+        self.assertEqual(stream.summary.stop_reason, pb.STOP_REASON_FOUND_K)
+        with self.assertRaises(TypeError):
+            self.client.cops(request, k=3)
+
+    def test_estimate_complexity_matches_the_stream(self):
+        solutions = self.client.cops(
+            automaton=kplan_client.eval1_room(10, actions=4), table=TABLE,
+            k=2, timeout=60).solutions()
+        results = self.client.estimate_complexity(
+            [s.digits for s in solutions], table=TABLE, timeout=30)
+        self.assertEqual(len(results), 2)
+        for s, r in zip(solutions, results):
+            self.assertTrue(math.isclose(s.complexity, r.value, rel_tol=1e-9))
+
+
+class PackageTest(unittest.TestCase):
+    """The installed package itself: where it was imported from, the
+    generated modules, the sdist, and the build's error without protos."""
+
+    def test_imported_from_the_environment_not_the_source(self):
+        import kplan.v1.planning_pb2
+        site = os.path.realpath(sys.prefix) + os.sep
+        for module in (kplan_client, kplan.v1.planning_pb2):
+            path = os.path.realpath(module.__file__)
+            self.assertTrue(path.startswith(site), (path, site))
+        for source in (ARGS.client, ARGS.checkout):
+            self.assertFalse(os.path.realpath(kplan_client.__file__).startswith(
+                os.path.realpath(source) + os.sep))
+        self.assertNotEqual(sys.prefix, sys.base_prefix, "not in a venv")
+
+    def test_a_module_for_every_proto_with_every_message(self):
+        protos = proto_files()
+        self.assertTrue(protos)
+        checked = 0
+        for proto in protos:
+            stem = os.path.splitext(os.path.basename(proto))[0]
+            with self.subTest(proto=stem):
+                pb2 = importlib.import_module("kplan.v1.%s_pb2" % stem)
+                importlib.import_module("kplan.v1.%s_pb2_grpc" % stem)
+                self.assertTrue(os.path.exists(
+                    os.path.splitext(pb2.__file__)[0] + ".pyi"))
+                with open(proto) as f:
+                    text = f.read()
+                # Top-level messages: "message X {}" or up to the first
+                # "}" that starts a line.
+                declared = dict(re.findall(
+                    r"^message (\w+) \{(\}|.*?^\})", text, re.M | re.S))
+                self.assertEqual(sorted(declared),
+                                 sorted(pb2.DESCRIPTOR.message_types_by_name))
+                # Every field of every message is in the generated module.
+                for name, body in declared.items():
+                    fields = set(re.findall(
+                        r"^\s+(?:repeated |optional )?[\w.]+ (\w+) = \d+;",
+                        body, re.M))
+                    have = set(pb2.DESCRIPTOR.message_types_by_name[name]
+                               .fields_by_name)
+                    self.assertLessEqual(fields, have, name)
+                    checked += len(fields)
+        # The field pattern matched the protos' fields (Solution alone has
+        # a dozen).
+        self.assertGreater(checked, 50)
+
+    def test_sdist_carries_the_protos_and_builds_a_wheel(self):
+        work = tempfile.mkdtemp(prefix="sdist-", dir=ARGS.work)
+        run = subprocess.run(
+            [sys.executable, "setup.py", "-q", "sdist", "-d", work],
+            cwd=os.path.join(ARGS.checkout, "client", "python"),
+            env=child_env(), capture_output=True, text=True, timeout=120)
+        self.assertEqual(run.returncode, 0, run.stdout + run.stderr)
+        (archive,) = glob.glob(os.path.join(work, "kplan-client-*.tar.gz"))
+        with tarfile.open(archive) as tar:
+            names = {n.split("/", 1)[1] for n in tar.getnames() if "/" in n}
+        stems = [os.path.splitext(os.path.basename(p))[0]
+                 for p in proto_files()]
+        for stem in stems:
+            self.assertIn("proto/kplan/v1/%s.proto" % stem, names)
+        self.assertFalse([n for n in names if n.endswith("_pb2.py")], names)
+        # A wheel built from it (away from the checkout) has the modules.
+        wheel_dir = os.path.join(work, "wheel")
+        run = pip("wheel", "--no-deps", "-w", wheel_dir, archive)
+        self.assertEqual(run.returncode, 0, run.stdout + run.stderr)
+        (wheel,) = glob.glob(os.path.join(wheel_dir, "*.whl"))
+        with zipfile.ZipFile(wheel) as z:
+            members = set(z.namelist())
+        for stem in stems:
+            for suffix in ("_pb2.py", "_pb2_grpc.py", "_pb2.pyi"):
+                self.assertIn("kplan/v1/%s%s" % (stem, suffix), members)
+        self.assertIn("kplan_client/__init__.py", members)
+
+    def test_building_without_the_protos_fails_clearly(self):
+        # client/python alone: no ../../proto beside it.
+        lonely = os.path.join(tempfile.mkdtemp(prefix="lonely-",
+                                               dir=ARGS.work), "python")
+        copy_package_source(os.path.join(ARGS.checkout, "client", "python"),
+                            lonely)
+        run = pip("wheel", "--no-deps", "-w", os.path.join(lonely, "dist"),
+                  lonely)
+        self.assertNotEqual(run.returncode, 0, run.stdout)
+        self.assertIn("no .proto files of the kplan.v1 API",
+                      run.stdout + run.stderr)
 
 
 @unittest.skipIf(shutil.which("openssl") is None,
@@ -416,30 +593,111 @@ class PythonCallerTlsTest(unittest.TestCase):
         self.assert_unavailable(server.address)
 
 
+def proto_files():
+    return sorted(glob.glob(os.path.join(ARGS.proto, "kplan", "v1", "*.proto")))
+
+
+def child_env():
+    """The environment for processes of the installed package: nothing on
+    PYTHONPATH, so that only the installed copy can be imported."""
+    env = dict(os.environ, PYTHONDONTWRITEBYTECODE="1",
+               PIP_DISABLE_PIP_VERSION_CHECK="1", PIP_NO_INPUT="1")
+    env.pop("PYTHONPATH", None)
+    return env
+
+
+def pip(*args, python=None):
+    """`python -m pip ARGS` offline, building with what the environment has
+    (as the README's install command does)."""
+    command = [python or sys.executable, "-m", "pip"] + list(args[:1]) + [
+        "--no-build-isolation", "--no-index", "--no-cache-dir"] + list(args[1:])
+    return subprocess.run(command, env=child_env(), cwd=ARGS.work,
+                          capture_output=True, text=True, timeout=300)
+
+
+def copy_package_source(source, dest):
+    """client/python without what building it in place leaves there."""
+    shutil.copytree(source, dest, ignore=shutil.ignore_patterns(
+        "build", "dist", "*.egg-info", "__pycache__", "proto"))
+
+
+def install(work):
+    """Copies client/python and proto/ into work/checkout, makes the venv
+    work/venv and installs the package into it; the venv's python."""
+    checkout = os.path.join(work, "checkout")
+    copy_package_source(ARGS.client,
+                        os.path.join(checkout, "client", "python"))
+    shutil.copytree(ARGS.proto, os.path.join(checkout, "proto"))
+    venv = os.path.join(work, "venv")
+    # --without-pip: the system's pip (python3-pip), which the venv sees
+    # through --system-site-packages, installs into the venv as well as a
+    # copy of its own would, and creating the venv takes a second instead of
+    # half a minute of copying pip in.
+    run = subprocess.run(
+        [sys.executable, "-m", "venv", "--system-site-packages",
+         "--without-pip", venv], capture_output=True, text=True, timeout=120)
+    if run.returncode != 0:
+        raise RuntimeError("python3 -m venv failed (python3-venv from "
+                           "tools/install-deps.sh):\n%s%s"
+                           % (run.stdout, run.stderr))
+    python = os.path.join(venv, "bin", "python")
+    started = time.monotonic()
+    run = pip("install", os.path.join(checkout, "client", "python"),
+              python=python)
+    if run.returncode != 0:
+        raise RuntimeError("pip install of client/python failed:\n%s%s"
+                           % (run.stdout, run.stderr))
+    print("installed kplan-client into %s in %.1f s"
+          % (venv, time.monotonic() - started))
+    return checkout, python
+
+
 def main():
     global ARGS, SERVER, TABLE, grpc, kplan_client
     parser = argparse.ArgumentParser()
     parser.add_argument("--server", required=True, help="kplan-server binary")
-    parser.add_argument("--stubs", required=True,
-                        help="directory with the generated kplan/v1 stubs")
     parser.add_argument("--client", required=True, help="client/python")
+    parser.add_argument("--proto", required=True,
+                        help="the API's proto folder (proto/)")
     parser.add_argument("--project_ctm", required=True,
                         help="the project's CTM directory (data/ctm)")
     parser.add_argument("--shared", required=True,
                         help="default of KPLAN_SHARED_DIR")
+    parser.add_argument("--installed", action="store_true",
+                        help="(internal) running in the venv the first "
+                        "phase made; --work and --checkout are set")
+    parser.add_argument("--work", help=argparse.SUPPRESS)
+    parser.add_argument("--checkout", help=argparse.SUPPRESS)
     ARGS, rest = parser.parse_known_args()
+    for name in ("server", "client", "proto", "project_ctm", "shared"):
+        setattr(ARGS, name, os.path.abspath(getattr(ARGS, name)))
     # Leave no __pycache__ in the source tree.
     sys.dont_write_bytecode = True
     os.environ["PYTHONDONTWRITEBYTECODE"] = "1"
-    sys.path[:0] = [ARGS.stubs, ARGS.client]
+
+    if not ARGS.installed:
+        with tempfile.TemporaryDirectory(prefix="kplan-python-caller-") as work:
+            try:
+                checkout, python = install(work)
+            except RuntimeError as e:
+                print("python_callers_test: %s" % e, file=sys.stderr)
+                return 1
+            command = [python, os.path.abspath(__file__), "--installed",
+                       "--work=" + work, "--checkout=" + checkout] + [
+                           "--%s=%s" % (name, getattr(ARGS, name))
+                           for name in ("server", "client", "proto",
+                                        "project_ctm", "shared")] + rest
+            return subprocess.run(command, env=child_env(), cwd=work).returncode
+
+    # The script's own folder is sys.path[0]; nothing there is importable
+    # as kplan_client or kplan.
     try:
         import grpc
         import kplan_client
     except ImportError as e:
         print("python_callers_test: %s\n(the runtime: python3-grpcio and "
-              "python3-protobuf from tools/install-deps.sh, run with "
-              "/usr/bin/python3; the stubs: the build target "
-              "kplan_python_stubs)" % e, file=sys.stderr)
+              "python3-protobuf from tools/install-deps.sh)" % e,
+              file=sys.stderr)
         return 1
 
     SERVER, TABLE = start_server_with_alphabet4_table()

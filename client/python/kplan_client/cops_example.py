@@ -1,9 +1,8 @@
-#!/usr/bin/python3
 """Streams COPS on the paper's small room (evaluation 1: 10 x 10, 4 moves)
 from a kplan-server and prints each solution as it arrives.
 
-    PYTHONPATH=STUBS_DIR:client/python /usr/bin/python3 \\
-        client/python/cops_example.py --server=127.0.0.1:50051
+    ENV/bin/kplan-cops-example --server=127.0.0.1:50051
+    ENV/bin/python -m kplan_client.cops_example --server=127.0.0.1:50051
 
 Exit status: 0 when the search ended normally, also when it stopped at its
 node budget (--max_nodes; a note on stderr says so, the solutions printed
@@ -22,7 +21,8 @@ from kplan_client import planning_pb2
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser = argparse.ArgumentParser(prog="kplan-cops-example",
+                                     description=__doc__.split("\n\n")[0])
     parser.add_argument("--server", default="127.0.0.1:50051",
                         help="host:port of kplan-server")
     parser.add_argument("--size", type=int, default=10,
@@ -61,7 +61,7 @@ def main(argv=None):
     if (args.tls_cert_file is None) != (args.tls_key_file is None):
         parser.error("--tls_cert_file and --tls_key_file go together")
     try:
-        client = kplan_client.PlannerClient(
+        client = kplan_client.connect(
             args.server, ca_file=args.tls_ca_file,
             cert_file=args.tls_cert_file, key_file=args.tls_key_file,
             server_name=args.tls_server_name)
@@ -69,7 +69,8 @@ def main(argv=None):
         parser.error("cannot read a TLS file: %s" % e)
     with client:
         try:
-            for kind, event in client.cops(request, timeout=args.timeout):
+            stream = client.cops(request, timeout=args.timeout)
+            for kind, event in stream:
                 ms = (time.monotonic() - start) * 1e3
                 if kind == "solution":
                     path = " ".join("(%d,%d)" % (c.x, c.y) for c in event.cells)
