@@ -140,6 +140,17 @@ def _count(R, n):
     return R.solve("solve-n%d" % n).count
 
 
+def _count_is_monotone_paths(R, n):
+    """The count equals C(2(n-1), n-1): exactly below the 2^64 - 1
+    saturation, else to double precision in log2."""
+    solve = R.solve("solve-n%d" % n)
+    want = math.comb(2 * (n - 1), n - 1)
+    if solve.optimal_sequences < 2 ** 64 - 1:
+        return solve.optimal_sequences == want
+    return abs(solve.optimal_sequences_log2 - math.log2(want)) < 1e-9 * \
+        math.log2(want)
+
+
 ALTERNATION_PAPER = {10: "9-30", 20: "1-16 and 29-30", 60: "1-30"}
 
 
@@ -222,7 +233,7 @@ def solve_claims():
             "is a monotone path, C(%d, %d) of them" % (
                 ROOM_NAME[n].capitalize(), 2 * (n - 1), n - 1),
             "Sec. V-B",
-            lambda R, n=n: _count(R, n) == math.comb(2 * (n - 1), n - 1),
+            lambda R, n=n: _count_is_monotone_paths(R, n),
             lambda R, n=n, T=T: "%s (2^(T+1) = %s)" % (
                 A.fmt_sci(_count(R, n)), A.fmt_sci(2.0 ** (T + 1))),
             "eval1", "", "n%d" % n))
@@ -330,8 +341,12 @@ def eval2_claims(key):
                 A.fmt_int(lim["predicted"]))
             for li, lim in enumerate(R.admissible(key)["limits"])),
         "eval2", key, "limits"))
-    c = "corner"
-    out += [
+    return out + _corner_claims(key) + _center_claims(key)
+
+
+def _corner_claims(key):
+    S, c = "Sec. V-C", "corner"
+    return [
         Claim("eval2.%s.corner.jumps" % key,
               "L = 26: \"the room is divided into squares of length l=12\", "
               "\"discontinuous jumps in the value function\" (none without "
@@ -420,8 +435,11 @@ def eval2_claims(key):
                   for li in (1, 2) for w in "AB"),
               "eval2", key, c),
     ]
-    c = "center"
-    out += [
+
+
+def _center_claims(key):
+    S, c = "Sec. V-C", "center"
+    return [
         Claim("eval2.%s.center.max-at-goal" % key,
               "L = 26: V_0 has its \"highest value in the middle of the room "
               "at s*\"",
@@ -500,7 +518,6 @@ def eval2_claims(key):
                   _plan(R, key, c, 2, "B").dist),
               "eval2", key, c),
     ]
-    return out
 
 
 CLAIMS = solve_claims()

@@ -508,7 +508,7 @@ class Renderer:
                "reward equals hard | solve |",
                "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- "
                "| --- |")
-        figs = {}
+        figs, goals = {}, {}
         for skey, preset, A_, B_, title in SETUPS:
             for bi, beta in enumerate(SOFT_BETAS):
                 name = "eval2-soft-%s-%s-b%d.svg" % (key, skey, bi + 1)
@@ -518,6 +518,7 @@ class Renderer:
                     self.w("| %s | %s | %s |" % (skey, beta, e))
                     continue
                 goal = run.grid.goal
+                goals[skey] = goal
                 plans = [A.PlanStats(p, goal) for p in run.plans]
                 self.fig(name, S.heat_map(
                     run.grid, run.values, [p.cells for p in plans],
@@ -554,7 +555,8 @@ class Renderer:
         for skey, preset, A_, B_, title in SETUPS:
             if skey not in figs:
                 continue
-            self.w("%s, V_0 of the soft objective:" % title, "",
+            self.w("%s %s, V_0 of the soft objective:" % (title, goals[skey]),
+                   "",
                    "| " + " | ".join("β = %s" % b for b, _ in figs[skey]) +
                    " |", "| " + " | ".join("---" for _ in figs[skey]) + " |",
                    "| " + " | ".join("![V_0](%s)" % self.figlink(f)

@@ -87,7 +87,7 @@ def heat_map(grid, values, paths, labels, title):
                                   int(40 + 200 * (1 - f)))
 
     parts = [_head(size + 2 * pad, size + 2 * pad, 12) +
-             '<text x="%.0f" y="18">%s</text>' % (pad, _esc(title))]
+             '<text x="%.0f" y="18">%s</text>\n' % (pad, _esc(title))]
     for y in range(1, grid.height + 1):
         x = 1
         while x <= grid.width:
