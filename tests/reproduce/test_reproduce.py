@@ -126,6 +126,15 @@ class ParsingTest(unittest.TestCase):
         with self.assertRaises(M.FormatError):
             M.ScapRun(msgs)
 
+    def test_cli_error_line(self):
+        # What `kplan cops --table nope --format jsonl` prints on stderr.
+        line = ('{"code":"INVALID_ARGUMENT","code_number":3,"message":'
+                '"estimator.table \\"nope\\" is not loaded","exit_status":1}')
+        self.assertEqual(collect.cli_error(line),
+                         'INVALID_ARGUMENT: estimator.table "nope" is not '
+                         'loaded')
+        self.assertEqual(collect.cli_error("plain text\n"), "plain text")
+
     def test_tables(self):
         tables = A.Results(fixture()).tables()
         self.assertEqual(tables["ctm-b5-d12"].alphabet, 5)

@@ -120,11 +120,13 @@ class Collector:
                                                  self.repo)
 
     def start_server(self):
+        # Port 0: a free port, printed; no metrics listener (its fixed
+        # default port would collide with another server on the machine).
         cmd = [os.path.join(self.bin, "kplan-server"), "--host=127.0.0.1",
-               "--port=0", "--ctm_dir=" + self.ctm_dir]
+               "--port=0", "--metrics_port=-1", "--ctm_dir=" + self.ctm_dir]
         if self.published:
             cmd.append("--ctm_tables=" + self.published)
-        shown = [self.show(cmd[0]), cmd[1], cmd[2],
+        shown = [self.show(cmd[0]), cmd[1], cmd[2], cmd[3],
                  "--ctm_dir=" + self.show(self.ctm_dir)]
         if self.published:
             shown.append("--ctm_tables=" + self.show(self.published))
