@@ -2,7 +2,7 @@
 // Streams COPS on the paper's small room (evaluation 1: 10 x 10, 4 moves)
 // from a kplan-server and prints each solution as it arrives.
 //
-//   node cops_example.js --server=127.0.0.1:50051 [--size=10] [--actions=4]
+//   npx kplan-cops-example --server=127.0.0.1:50051 [--size=10] [--actions=4]
 //       [--table=ctm-b4-d12] [--k=10] [--mode=paper|exact] [--timeout=60]
 //       [--max_nodes=N] [--tls_ca_file=CA.pem [--tls_cert_file=C.pem
 //       --tls_key_file=K.pem] [--tls_server_name=NAME]]

@@ -1,11 +1,13 @@
-// A small Node.js client of kplan.v1.Planner.
+// Node.js caller of kplan.v1.Planner (the package kplan-client).
 //
-// Loads proto/kplan/v1/planner.proto at runtime with @grpc/proto-loader (no
-// generated code) and talks to a kplan-server with @grpc/grpc-js.
+// Loads the API's .proto files at runtime with @grpc/proto-loader (the
+// installed package carries them in its proto/ folder) and talks to a
+// kplan-server with @grpc/grpc-js. TypeScript declarations: kplan_client.d.ts,
+// with every message's type in types/ (generated when the package is packed).
 //
-//   const { PlannerClient, eval1Room, copsRequest } = require('./kplan_client');
-//   const client = new PlannerClient('127.0.0.1:50051');
-//   // over TLS: new PlannerClient('kplan.example.org:50051', { caFile: 'ca.crt' })
+//   const { connect, eval1Room, copsRequest } = require('kplan-client');
+//   const client = connect('127.0.0.1:50051');
+//   // over TLS: connect('kplan.example.org:50051', { caFile: 'ca.crt' })
 //   const call = client.cops(copsRequest(eval1Room(10, 4), 'ctm-b4-d12', { k: 5 }));
 //   for await (const event of call) { ... }   // event.solution | .progress | .summary
 //   call.cancel();                            // the server stops the search
@@ -28,18 +30,37 @@ const path = require('node:path');
 const grpc = require('@grpc/grpc-js');
 const protoLoader = require('@grpc/proto-loader');
 
-// The proto/ folder of the checkout; KPLAN_PROTO_DIR overrides it.
-const PROTO_DIR = process.env.KPLAN_PROTO_DIR ||
-    path.resolve(__dirname, '..', '..', 'proto');
+const API = path.join('kplan', 'v1');
 
-const packageDefinition = protoLoader.loadSync('kplan/v1/planner.proto', {
-  includeDirs: [PROTO_DIR],
+// The folder holding kplan/v1/*.proto: $KPLAN_PROTO_DIR when set, else the
+// package's own copy (proto/, made when it is packed), else, in a kplan
+// checkout, ../../proto.
+function findProtoDir() {
+  const candidates = process.env.KPLAN_PROTO_DIR ? [process.env.KPLAN_PROTO_DIR] :
+    [path.join(__dirname, 'proto'), path.resolve(__dirname, '..', '..', 'proto')];
+  for (const dir of candidates) {
+    if (fs.existsSync(path.join(dir, API))) return dir;
+  }
+  throw new Error(`kplan-client: no .proto files of the kplan.v1 API in ${
+    candidates.map((dir) => path.join(dir, API)).join(' or ')} (install the packed ` +
+      'package, run "npm run build" in a kplan checkout\'s client/node, or set KPLAN_PROTO_DIR)');
+}
+
+const PROTO_DIR = findProtoDir();
+// Every .proto of the API (planner.proto imports the ones the service uses).
+const PROTO_FILES = fs.readdirSync(path.join(PROTO_DIR, API))
+    .filter((name) => name.endsWith('.proto')).sort()
+    .map((name) => `kplan/v1/${name}`);
+
+const LOADER_OPTIONS = {
   keepCase: false,
   longs: Number,
   enums: String,
   defaults: true,
   oneofs: true,
-});
+};
+const packageDefinition = protoLoader.loadSync(PROTO_FILES,
+    { includeDirs: [PROTO_DIR], ...LOADER_OPTIONS });
 const kplan = grpc.loadPackageDefinition(packageDefinition).kplan.v1;
 
 // Number of moves -> GridActionSet (symbol order as in automaton.proto).
@@ -88,11 +109,14 @@ function copsRequest(automaton, table, {
   return request;
 }
 
+// The stop reasons of a search that ended on its budget, not on an error:
+// its stream ends with status OK.
+const BUDGET_STOPS = Object.freeze(['STOP_REASON_NODE_LIMIT', 'STOP_REASON_MEMORY_LIMIT']);
+
 // True if the search behind this Summary stopped at its node or memory
 // budget: its solutions are valid, but more may exist.
 function stoppedOnBudget(summary) {
-  return summary.stopReason === 'STOP_REASON_NODE_LIMIT' ||
-      summary.stopReason === 'STOP_REASON_MEMORY_LIMIT';
+  return BUDGET_STOPS.includes(summary.stopReason);
 }
 
 // The name of a table with the given alphabet from ListTables' tables:
@@ -114,9 +138,15 @@ function deadlineAfter(seconds) {
 // keyFile (PEM) to a server that requires client certificates (mutual TLS),
 // and checking the server's certificate against serverName instead of the
 // host of the address when set.
-function channelCredentials({ caFile, certFile, keyFile, serverName } = {}) {
-  if (caFile === undefined && certFile === undefined && keyFile === undefined &&
-      serverName === undefined) {
+// tls: true asks for TLS with none of them (the system's roots); tls: false
+// insists on plaintext.
+function channelCredentials({ caFile, certFile, keyFile, serverName, tls } = {}) {
+  const wantsTls = caFile !== undefined || certFile !== undefined ||
+      keyFile !== undefined || serverName !== undefined;
+  if (tls === false && wantsTls) {
+    throw new RangeError('tls: false with TLS files or a server name');
+  }
+  if (!wantsTls && !tls) {
     return { credentials: grpc.credentials.createInsecure(), options: {} };
   }
   if ((certFile === undefined) !== (keyFile === undefined)) {
@@ -131,8 +161,9 @@ function channelCredentials({ caFile, certFile, keyFile, serverName } = {}) {
 
 // One channel to a kplan-server at `address` ('host:port'), plaintext or,
 // with the TLS options of channelCredentials ({ caFile, certFile, keyFile,
-// serverName }), TLS. Unary methods return promises; cops() returns the
-// call, a readable object stream.
+// serverName, tls }), TLS. Unary methods return promises; cops() returns the
+// call, a readable object stream. `stub` is the plain grpc-js client, for
+// the RPCs without a method here (SolveOptimal, Scap, Plan).
 class PlannerClient {
   constructor(address, tls = {}) {
     this.address = address;
@@ -169,7 +200,13 @@ class PlannerClient {
   }
 }
 
+// A PlannerClient for the kplan-server at `address` (the TLS options as
+// PlannerClient takes them).
+function connect(address, tls = {}) {
+  return new PlannerClient(address, tls);
+}
+
 module.exports = {
-  PlannerClient, channelCredentials, eval1Room, copsRequest, pickTable, stoppedOnBudget, grpc,
-  PROTO_DIR,
+  connect, PlannerClient, channelCredentials, eval1Room, copsRequest, pickTable,
+  stoppedOnBudget, BUDGET_STOPS, grpc, PROTO_DIR, PROTO_FILES, LOADER_OPTIONS,
 };

@@ -36,9 +36,11 @@ set_tests_properties(python_callers PROPERTIES
   ENVIRONMENT "PROTOC=${callers_protoc};GRPC_PYTHON_PLUGIN=${callers_python_plugin}"
   SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS callers)
 
-# --- Node: @grpc/grpc-js + @grpc/proto-loader from npm ---------------------
-# The fixture runs `npm ci` in client/node unless node_modules already
-# matches package-lock.json (then it takes milliseconds).
+# --- Node: the package kplan-client, packed and installed into a temp project
+# The fixture runs `npm ci` in client/node (the dependencies and the
+# devDependencies packing needs: typescript, @types/node) unless
+# node_modules already matches package-lock.json (then it takes
+# milliseconds). The test packs from a copy and installs the tarball.
 find_program(KPLAN_NODE node)
 find_program(KPLAN_NPM npm)
 if(NOT KPLAN_NODE OR NOT KPLAN_NPM)
@@ -56,10 +58,11 @@ add_test(NAME node_callers
   COMMAND ${KPLAN_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/node_callers_test.js
           --server=$<TARGET_FILE:kplan-server>
           --client=${KPLAN_SOURCE_DIR}/client/node
+          --proto=${KPLAN_SOURCE_DIR}/proto
           --project_ctm=${KPLAN_CTM_DIR}
           --shared=${KPLAN_SHARED_DIR})
 set_tests_properties(node_callers PROPERTIES
-  FIXTURES_REQUIRED callers_node_modules
+  ENVIRONMENT "NPM=${KPLAN_NPM}" FIXTURES_REQUIRED callers_node_modules
   SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS callers)
 
 # Sanitizer builds: the servers these tests start get the suite's options.

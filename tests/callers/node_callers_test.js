@@ -1,21 +1,33 @@
-// The Node.js caller (client/node) against a real kplan-server.
+// The Node.js caller (client/node), installed as an npm package, against a
+// real kplan-server.
 //
-//   node node_callers_test.js --server=BIN --client=client/node \
+//   node node_callers_test.js --server=BIN --client=client/node --proto=proto \
 //       --project_ctm=data/ctm --shared=../shared
 //
-// Starts kplan-server on a free loopback port (--port=0; the port is read
-// from its "listening on" line) with the first CTM directory that has an
-// alphabet-4 table: the project's tables, else the published ones in
-// $KPLAN_SHARED_DIR/ctm (default --shared). Without either it exits 77
-// (skipped). Then streams COPS on the paper's small room and checks the
-// events, errors and cancellation, and runs client/node/cops_example.js.
-// The TLS cases make a CA, a server certificate (SAN localhost, 127.0.0.1)
-// and a client certificate with the openssl command in a temp dir, start a
-// server of their own with --tls_cert_file/--tls_key_file (and
+// First it installs the package the way its README says: `npm pack` (whose
+// prepack script copies the .proto files into the package and generates
+// the TypeScript declarations) into a temp dir, then `npm install
+// TARBALL` into a fresh temp project; the tests use that installed copy only.
+// It packs from a private copy of client/node and proto/ (with client/node's
+// node_modules, which `npm ci` installs: the ctest fixture
+// callers_node_modules), so that the files prepack writes never land in the
+// source tree and two runs do not meet there. npm installs with
+// --prefer-offline: packages already in npm's cache are not fetched again.
+//
+// Then it checks the package (its files, where it loads the protos from,
+// its declarations: a small TypeScript program compiles against them and
+// runs, and mistyped ones do not compile), starts kplan-server on a free
+// loopback port (--port=0; the port is read from its "listening on" line)
+// with the first CTM directory that has an alphabet-4 table: the project's
+// tables, else the published ones in $KPLAN_SHARED_DIR/ctm (default
+// --shared). Without either it exits 77 (skipped). Then it streams COPS on
+// the paper's small room and checks the events, errors and cancellation,
+// and runs the installed example (cops_example.js, the kplan-cops-example
+// bin). The TLS cases make a CA, a server certificate (SAN localhost,
+// 127.0.0.1) and a client certificate with the openssl command in a temp
+// dir, start a server of their own with --tls_cert_file/--tls_key_file (and
 // --tls_client_ca_file for mutual TLS) and no tables, and check who gets an
 // answer; they are skipped when openssl is not on PATH.
-// client/node/node_modules must be installed (npm ci; ctest's fixture
-// callers_node_modules does it).
 'use strict';
 
 const assert = require('node:assert/strict');
@@ -27,28 +39,84 @@ const readline = require('node:readline');
 const { parseArgs } = require('node:util');
 
 const SKIP = 77;
+const NPM = process.env.NPM || 'npm';
 
 const { values: args } = parseArgs({
   options: {
     server: { type: 'string' },
     client: { type: 'string' },
+    proto: { type: 'string' },
     project_ctm: { type: 'string' },
     shared: { type: 'string' },
   },
 });
-for (const name of ['server', 'client', 'project_ctm', 'shared']) {
+for (const name of ['server', 'client', 'proto', 'project_ctm', 'shared']) {
   if (!args[name]) {
     console.error(`node_callers_test: --${name} is required`);
     process.exit(2);
   }
 }
+for (const name of ['server', 'client', 'proto', 'project_ctm']) {
+  args[name] = path.resolve(args[name]);
+}
 
+// The API's .proto files, relative to --proto ('kplan/v1/planner.proto', ...).
+const PROTOS = fs.readdirSync(path.join(args.proto, 'kplan', 'v1'))
+    .filter((n) => n.endsWith('.proto')).sort().map((n) => `kplan/v1/${n}`);
+
+function run(command, commandArgs, options) {
+  const result = spawnSync(command, commandArgs, { encoding: 'utf8', timeout: 300000, ...options });
+  if (result.error || result.status !== 0) {
+    throw new Error(`${command} ${commandArgs.join(' ')} failed ` +
+        `(${result.error ?? `exit ${result.status}`}):\n${result.stdout}${result.stderr}`);
+  }
+  return result;
+}
+
+// Packs client/node from a private copy and installs the tarball into a
+// fresh project; { work, project, packageDir, packed } (packed: npm pack's
+// report of the tarball).
+function installPackage() {
+  const nodeModules = path.join(args.client, 'node_modules');
+  if (!fs.existsSync(path.join(nodeModules, '@grpc', 'proto-loader'))) {
+    throw new Error(`${nodeModules} is not installed: run "npm ci" in ${args.client}`);
+  }
+  const work = fs.mkdtempSync(path.join(os.tmpdir(), 'kplan-node-caller-'));
+  const source = path.join(work, 'checkout', 'client', 'node');
+  const generated = new Set(['node_modules', 'proto', 'types', '.types-src']);
+  fs.cpSync(args.client, source, {
+    recursive: true,
+    filter: (from) => {
+      const rel = path.relative(args.client, from);
+      return rel === '' || !(generated.has(rel.split(path.sep)[0]) || rel.endsWith('.tgz'));
+    },
+  });
+  fs.cpSync(args.proto, path.join(work, 'checkout', 'proto'), { recursive: true });
+  fs.symlinkSync(nodeModules, path.join(source, 'node_modules'), 'dir');
+
+  const started = Date.now();
+  const packDir = path.join(work, 'pack');
+  fs.mkdirSync(packDir);
+  const pack = run(NPM, ['pack', '--json', '--pack-destination', packDir], { cwd: source });
+  const [packed] = JSON.parse(pack.stdout);
+  const project = path.join(work, 'project');
+  fs.mkdirSync(project);
+  fs.writeFileSync(path.join(project, 'package.json'), JSON.stringify(
+      { name: 'kplan-client-install-check', version: '1.0.0', private: true }, null, 2));
+  run(NPM, ['install', '--prefer-offline', '--ignore-scripts', '--no-audit', '--no-fund',
+    path.join(packDir, packed.filename)], { cwd: project });
+  console.log(`packed ${packed.filename} (${packed.files.length} files) and installed it ` +
+      `into ${project} in ${((Date.now() - started) / 1000).toFixed(1)} s`);
+  return { work, project, packageDir: path.join(project, 'node_modules', 'kplan-client'), packed };
+}
+
+let installed;
 let kc;
 try {
-  kc = require(path.resolve(args.client, 'kplan_client.js'));
+  installed = installPackage();
+  kc = require(installed.packageDir);
 } catch (e) {
-  console.error(`node_callers_test: cannot load the Node client (${e.message}); ` +
-      `run "npm ci" in ${args.client}`);
+  console.error(`node_callers_test: cannot install the Node package: ${e.message}`);
   process.exit(1);
 }
 const { grpc } = kc;
@@ -56,9 +124,18 @@ const { grpc } = kc;
 // Flags for servers that have them: the metrics endpoint, when the server
 // has one, is turned off so that servers started at once do not compete for
 // its fixed default port.
-function extraFlags(binary) {
-  const help = spawnSync(binary, ['--helpfull'], { encoding: 'utf8', timeout: 30000 });
-  return (help.stdout || '').includes('--metrics_port') ? ['--metrics_port=-1'] : [];
+// A server started without tables (the TLS cases) says that it means to,
+// when it knows the flag.
+const helpfull = new Map();
+function extraFlags(binary, ctmDir) {
+  if (!helpfull.has(binary)) {
+    const help = spawnSync(binary, ['--helpfull'], { encoding: 'utf8', timeout: 30000 });
+    helpfull.set(binary, new Set((help.stdout || '').match(/--\w+/g) || []));
+  }
+  const known = helpfull.get(binary);
+  const flags = known.has('--metrics_port') ? ['--metrics_port=-1'] : [];
+  if (!ctmDir && known.has('--allow_no_tables')) flags.push('--allow_no_tables');
+  return flags;
 }
 
 // kplan-server on 127.0.0.1 with a free port; logs to a temp file.
@@ -67,7 +144,7 @@ class ServerProcess {
     const logPath = path.join(fs.mkdtempSync(path.join(os.tmpdir(), 'kplan-server-')), 'log');
     const logFd = fs.openSync(logPath, 'w');
     const proc = spawn(binary, ['--host=127.0.0.1', '--port=0', `--ctm_dir=${ctmDir}`,
-      '--log_level=info', '--drain_seconds=1', ...extraFlags(binary), ...flags],
+      '--log_level=info', '--drain_seconds=1', ...extraFlags(binary, ctmDir), ...flags],
     { stdio: ['ignore', 'pipe', logFd] });
     fs.closeSync(logFd);
     const server = new ServerProcess(proc, logPath);
@@ -347,25 +424,159 @@ test('cancel mid-stream', async ({ client, table, server }) => {
   }
 });
 
-test('the example prints solutions as they arrive', async ({ table, server }) => {
-  const stdout = execFileSync(process.execPath, [path.join(args.client, 'cops_example.js'),
-    `--server=${server.address}`, `--table=${table}`, '--k=3'],
-  { encoding: 'utf8', timeout: 120000 });
+test('the installed example prints solutions as they arrive', async ({ table, server }) => {
+  const stdout = execFileSync(process.execPath,
+      [path.join(installed.packageDir, 'cops_example.js'),
+        `--server=${server.address}`, `--table=${table}`, '--k=3'],
+      { encoding: 'utf8', timeout: 120000, cwd: installed.project });
   const lines = stdout.trim().split('\n');
   assert.deepEqual(lines.filter((l) => l.startsWith('#')).map((l) => l.split(' ')[0]),
       ['#1', '#2', '#3']);
   assert.ok(lines.at(-1).startsWith('summary: STOP_REASON_FOUND_K'), stdout);
 });
 
-test('the example exits 0 on a budget stop', async ({ table, server }) => {
-  const run = spawnSync(process.execPath, [path.join(args.client, 'cops_example.js'),
-    `--server=${server.address}`, `--table=${table}`, '--size=12', '--mode=exact',
-    '--k=100000', '--max_nodes=5000'], { encoding: 'utf8', timeout: 120000 });
-  assert.equal(run.status, 0, run.stderr);
+test('the kplan-cops-example bin exits 0 on a budget stop', async ({ table, server }) => {
+  const bin = path.join(installed.project, 'node_modules', '.bin', 'kplan-cops-example');
+  const run = spawnSync(bin, [`--server=${server.address}`, `--table=${table}`, '--size=12',
+    '--mode=exact', '--k=100000', '--max_nodes=5000'],
+  { encoding: 'utf8', timeout: 120000, cwd: installed.project });
+  assert.equal(run.status, 0, `${run.error ?? ''}${run.stderr}`);
   const lines = run.stdout.trim().split('\n');
   assert.ok(lines.some((l) => l.startsWith('#1 ')), run.stdout);
   assert.ok(lines.at(-1).startsWith('summary: STOP_REASON_NODE_LIMIT'), run.stdout);
   assert.match(run.stderr, /stopped at its budget/);
+});
+
+test('the installed example exits 1 on an RPC error', async ({ server }) => {
+  const run = spawnSync(process.execPath, [path.join(installed.packageDir, 'cops_example.js'),
+    `--server=${server.address}`, '--table=no-such-table', '--k=3'],
+  { encoding: 'utf8', timeout: 120000, cwd: installed.project });
+  assert.equal(run.status, 1, run.stdout + run.stderr);
+  assert.match(run.stderr, /^cops: INVALID_ARGUMENT: .*estimator\.table/);
+});
+
+test('the package is the installed tarball, with its protos and declarations', async () => {
+  // Loaded from the project's node_modules, the protos from its own folder.
+  const main = require.resolve('kplan-client', { paths: [installed.project] });
+  assert.equal(main, path.join(installed.packageDir, 'kplan_client.js'));
+  assert.equal(fs.realpathSync(main), main, 'a copy, not a link to the source');
+  assert.equal(kc.PROTO_DIR, path.join(installed.packageDir, 'proto'));
+  assert.deepEqual(kc.PROTO_FILES, PROTOS);
+  const files = installed.packed.files.map((f) => f.path).sort();
+  for (const proto of PROTOS) {
+    assert.ok(files.includes(`proto/${proto}`), `${proto} not packed: ${files}`);
+    assert.ok(fs.existsSync(path.join(installed.packageDir, 'proto', proto)));
+    // One declaration file per input .proto, with its ProtoGrpcType.
+    assert.ok(files.includes(`types/${path.basename(proto, '.proto')}.d.ts`), proto);
+  }
+  // A declaration for every message and enum of the protos.
+  for (const proto of PROTOS) {
+    const text = fs.readFileSync(path.join(args.proto, proto), 'utf8');
+    for (const [, name] of text.matchAll(/^(?:message|enum) (\w+)/gm)) {
+      assert.ok(files.includes(`types/kplan/v1/${name}.d.ts`), `${name} has no declaration`);
+    }
+  }
+  for (const name of ['kplan_client.js', 'kplan_client.d.ts', 'cops_example.js', 'package.json',
+    'README.md', 'types/kplan/v1/index.d.ts']) {
+    assert.ok(files.includes(name), `${name} not packed`);
+  }
+  // Nothing else: no sources of the types, build script, lock or modules.
+  const top = ['README.md', 'package.json', 'kplan_client.js', 'kplan_client.d.ts',
+    'cops_example.js'];
+  assert.deepEqual(files.filter((f) => !top.includes(f) &&
+      !/^proto\/kplan\/v1\/\w+\.proto$/.test(f) && !/^types\/[\w/]+\.d\.ts$/.test(f)), []);
+  const manifest = JSON.parse(fs.readFileSync(path.join(installed.packageDir, 'package.json'), 'utf8'));
+  assert.notEqual(manifest.private, true);
+  assert.equal(manifest.types, 'kplan_client.d.ts');
+  // The installed package's messages have the fields the protos have.
+  const summary = fs.readFileSync(
+      path.join(installed.packageDir, 'types', 'kplan', 'v1', 'Summary.d.ts'), 'utf8');
+  assert.match(summary, /'stopReason': \(_kplan_v1_StopReason__Output\)/);
+});
+
+// Two TypeScript files against the installed declarations: budget.ts, the
+// README's example typed (stream COPS and tell a budget stop), which must
+// compile, and wrong.ts, whose every line but the first and last is wrong in
+// a way only real declarations catch. One tsc run for both (it emits
+// budget.js despite wrong.ts's errors), with the compiler of client/node's
+// devDependencies and Node's types from there, checking the libraries'
+// declarations too (no --skipLibCheck).
+const TS_WRONG = [
+  "import { copsRequest, eval1Room, connect, v1 } from 'kplan-client';",
+  "copsRequest(eval1Room(10, 4), 'ctm-b4-d12', { mode: 'fast' });",
+  "const reason: v1.StopReason__Output = 'STOP_REASON_SOMETIMES';",
+  'const nodes: string = ({} as v1.Progress__Output).nodesExpanded;',
+  "connect('127.0.0.1:1').listTables().then((t) => t[0].alphabett);",
+  'eval1Room(10, 6);',
+  'export { reason, nodes };',
+];
+const TS_BUDGET = `
+import { connect, copsRequest, eval1Room, stoppedOnBudget, grpc, v1 } from 'kplan-client';
+
+async function main(address: string, table: string): Promise<number> {
+  const client = connect(address);
+  const call = client.cops(copsRequest(eval1Room(12, 4), table,
+      { k: 100000, mode: 'exact', maxNodes: 5000 }), 60);
+  const ranks: number[] = [];
+  let summary: v1.Summary__Output | null = null;
+  try {
+    for await (const response of call) {
+      if (response.event === 'solution' && response.solution) ranks.push(response.solution.rank);
+      if (response.event === 'summary') summary = response.summary ?? null;
+    }
+  } catch (e) {
+    const err = e as grpc.ServiceError;
+    console.error(err.code === grpc.status.CANCELLED ? 'cancelled' : err.details);
+    return 1;
+  } finally {
+    client.close();
+  }
+  if (summary === null) return 1;
+  const reason: v1.StopReason__Output = summary.stopReason;
+  console.log(JSON.stringify({ ranks, reason, budget: stoppedOnBudget(summary) }));
+  return 0;
+}
+
+main(process.argv[2], process.argv[3]).then((code) => { process.exitCode = code; });
+`;
+let compiled = null;
+function compileTypeScript() {
+  if (compiled) return compiled;
+  const dir = installed.project;
+  fs.writeFileSync(path.join(dir, 'budget.ts'), TS_BUDGET);
+  fs.writeFileSync(path.join(dir, 'wrong.ts'), `${TS_WRONG.join('\n')}\n`);
+  const compiler = path.join(args.client, 'node_modules', 'typescript', 'bin', 'tsc');
+  const run = spawnSync(process.execPath, [compiler, '--strict', '--target', 'es2022',
+    '--module', 'commonjs', '--moduleResolution', 'node', '--types', 'node',
+    '--typeRoots', path.join(args.client, 'node_modules', '@types'), '--outDir', 'out',
+    'budget.ts', 'wrong.ts'], { cwd: dir, encoding: 'utf8', timeout: 120000 });
+  if (run.error) throw run.error;
+  // file -> [line, ...] of the errors tsc reports.
+  const errors = new Map();
+  for (const [, file, line] of run.stdout.matchAll(/^(\S+\.ts)\((\d+),\d+\): error TS\d+/gm)) {
+    errors.set(file, [...(errors.get(file) ?? []), Number(line)]);
+  }
+  compiled = { status: run.status, output: run.stdout + run.stderr, errors };
+  return compiled;
+}
+
+test('a TypeScript program compiles against the declarations and runs', async ({ table, server }) => {
+  const { errors, output } = compileTypeScript();
+  assert.deepEqual([...errors.keys()].filter((file) => file !== 'wrong.ts'), [], output);
+  const out = execFileSync(process.execPath, [path.join('out', 'budget.js'), server.address, table],
+      { cwd: installed.project, encoding: 'utf8', timeout: 120000 });
+  const result = JSON.parse(out);
+  assert.equal(result.reason, 'STOP_REASON_NODE_LIMIT');
+  assert.equal(result.budget, true);
+  assert.ok(result.ranks.length >= 1);
+  assert.deepEqual(result.ranks, result.ranks.map((_, i) => i + 1));
+});
+
+test('mistyped TypeScript does not compile against the declarations', async () => {
+  const { status, errors, output } = compileTypeScript();
+  assert.notEqual(status, 0, output);
+  assert.deepEqual([...new Set(errors.get('wrong.ts'))].sort((x, y) => x - y),
+      [2, 3, 4, 5, 6], output);
 });
 
 // GetServerInfo from `address` with a client of its own (TLS options as
@@ -430,6 +641,7 @@ tlsTest('mutual TLS needs the client certificate', async ({ pki }) => {
 async function main() {
   const { server, table, reasons } = await startServerWithAlphabet4Table();
   if (!server) {
+    fs.rmSync(installed.work, { recursive: true, force: true });
     console.log(`SKIPPED: no alphabet-4 CTM table (${reasons}); add one to data/ctm or ` +
         'set KPLAN_SHARED_DIR to a folder with ctm/ctm-b4-d12.tsv');
     return SKIP;
@@ -469,6 +681,7 @@ async function main() {
     client.close();
     await server.stop();
     if (pki) pki.remove();
+    fs.rmSync(installed.work, { recursive: true, force: true });
   }
   console.log(`${tests.length - failed - skipped} of ${tests.length} passed` +
       (skipped ? `, ${skipped} skipped` : ''));
