@@ -9,10 +9,12 @@ target_link_libraries(kplan_server_scrape PUBLIC absl::status absl::statusor
 add_executable(kplan
   main.cc
   channel.cc
+  command_line.cc
   complexity_command.cc
   health_command.cc
   loadtest_command.cc
   loadtest_report.cc
+  output.cc
   planning_commands.cc
   render.cc
   request_flags.cc

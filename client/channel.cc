@@ -12,6 +12,7 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/str_cat.h"
+#include "client/command_line.h"
 
 ABSL_FLAG(std::string, server, "localhost:50051", "kplan-server address");
 ABSL_FLAG(int, timeout_ms, 30000, "Deadline of each RPC, in milliseconds");
@@ -29,11 +30,6 @@ ABSL_FLAG(std::string, tls_server_name, "",
 
 namespace kplan::client {
 namespace {
-
-// gRPC and Abseil share the canonical code numbering.
-std::string CodeName(grpc::StatusCode code) {
-  return absl::StatusCodeToString(static_cast<absl::StatusCode>(code));
-}
 
 absl::StatusOr<std::string> ReadFile(const char* flag,
                                      const std::string& path) {
@@ -97,21 +93,17 @@ std::shared_ptr<grpc::Channel> MakeChannel() {
   return *std::move(channel);
 }
 
+absl::Status CheckChannelFlags() {
+  if (absl::GetFlag(FLAGS_timeout_ms) < 1) {
+    return FlagError("timeout_ms", ">= 1 (milliseconds)");
+  }
+  return absl::OkStatus();
+}
+
 void SetDeadline(grpc::ClientContext& context) {
   context.set_deadline(
       std::chrono::system_clock::now() +
       std::chrono::milliseconds(absl::GetFlag(FLAGS_timeout_ms)));
-}
-
-int ReportError(const grpc::Status& status) {
-  std::fprintf(stderr, "kplan: %s: %s\n", CodeName(status.error_code()).c_str(),
-               status.error_message().c_str());
-  return kExitFailure;
-}
-
-int UsageError(const std::string& message) {
-  std::fprintf(stderr, "kplan: %s\n", message.c_str());
-  return kExitUsage;
 }
 
 }  // namespace kplan::client

@@ -1,5 +1,5 @@
-// What every kplan subcommand shares: the server flags, the channel, the
-// deadline, and how an RPC error is reported.
+// What every kplan subcommand shares: the server flags, the channel and
+// the deadline.
 #ifndef KPLAN_CLIENT_CHANNEL_H_
 #define KPLAN_CLIENT_CHANNEL_H_
 
@@ -7,6 +7,8 @@
 #include <string>
 
 #include "absl/flags/declare.h"
+#include "absl/status/status.h"
+#include "client/output.h"
 #include "grpcpp/grpcpp.h"
 
 ABSL_DECLARE_FLAG(std::string, server);
@@ -18,11 +20,8 @@ ABSL_DECLARE_FLAG(std::string, tls_server_name);
 
 namespace kplan::client {
 
-// Exit codes: 0 success, 1 the server or the RPC failed, 2 bad usage.
-inline constexpr int kExitOk = 0;
-inline constexpr int kExitFailure = 1;
-inline constexpr int kExitUsage = 2;
-
+// OK iff --timeout_ms is >= 1; else the error naming the value given.
+absl::Status CheckChannelFlags();
 // A channel to --server: plaintext, or TLS when a --tls_* flag is given
 // (verifying the server with --tls_ca_file, presenting --tls_cert_file).
 // A TLS file that cannot be read is bad usage: prints why and exits
@@ -30,10 +29,6 @@ inline constexpr int kExitUsage = 2;
 std::shared_ptr<grpc::Channel> MakeChannel();
 // Sets the --timeout_ms deadline on `context`.
 void SetDeadline(grpc::ClientContext& context);
-// Prints "kplan: <CODE>: <message>" to stderr; returns kExitFailure.
-int ReportError(const grpc::Status& status);
-// Prints "kplan: <message>" to stderr; returns kExitUsage.
-int UsageError(const std::string& message);
 
 }  // namespace kplan::client
 

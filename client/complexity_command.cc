@@ -1,5 +1,6 @@
-// kplan complexity: one EstimateComplexity request for all sequences, one
-// value per line in input order, printed with full double precision.
+// kplan complexity: EstimateComplexity requests of --batch sequences, one
+// line per sequence in input order: the value with full double precision
+// (text), or a kplan.v1.SequenceComplexity (jsonl).
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
@@ -12,14 +13,18 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "client/channel.h"
+#include "client/command_line.h"
 #include "client/commands.h"
+#include "client/output.h"
 #include "client/request_flags.h"
+#include "kplan/v1/cli.pb.h"
 #include "kplan/v1/planner.grpc.pb.h"
 
 ABSL_FLAG(std::string, input, "",
           "File with one sequence per line ('-' for stdin); instead of SEQ...");
 ABSL_FLAG(int, batch, 10000,
-          "Sequences per request (the server's --max_batch_sequences caps it)");
+          "Sequences per request, >= 1 (the server's --max_batch_sequences "
+          "caps it)");
 ABSL_FLAG(bool, blocks, false,
           "Also print each BDM decomposition: value, then block:count:ctm");
 
@@ -69,7 +74,9 @@ int RunComplexity(const std::vector<std::string>& args) {
     return UsageError("no sequences: give SEQ... or --input FILE");
   }
   const int batch = absl::GetFlag(FLAGS_batch);
-  if (batch < 1) return UsageError("--batch must be >= 1");
+  if (batch < 1) {
+    return UsageError(std::string(FlagError("batch", ">= 1").message()));
+  }
   auto stub = v1::Planner::NewStub(MakeChannel());
   // One request per batch, in input order, so any input size works.
   for (size_t first = 0; first < sequences.size(); first += batch) {
@@ -82,7 +89,16 @@ int RunComplexity(const std::vector<std::string>& args) {
     grpc::Status status =
         stub->EstimateComplexity(&context, request, &response);
     if (!status.ok()) return ReportError(status);
-    for (const v1::ComplexityResult& r : response.results()) {
+    for (int i = 0; i < response.results_size(); ++i) {
+      const v1::ComplexityResult& r = response.results(i);
+      if (Jsonl()) {
+        v1::SequenceComplexity line;
+        line.set_index(static_cast<int64_t>(first) + i);
+        line.set_sequence(sequences[first + i]);
+        *line.mutable_result() = r;
+        if (!PrintJsonLine(line)) return kExitFailure;
+        continue;
+      }
       std::string line = absl::StrFormat("%.17g", r.value());
       for (const v1::BlockTerm& b : r.blocks()) {
         absl::StrAppend(&line, "\t", b.block(), ":", b.count(), ":",

@@ -1,10 +1,13 @@
 // kplan health: grpc.health.v1 Check of the whole server ("" service).
-// Prints the serving status; exit 0 only when SERVING, so it can serve as a
-// container health check.
+// Prints the serving status (text: its name, or its number if this client
+// does not know it; jsonl: the HealthCheckResponse); exit 0 only when
+// SERVING, so it can serve as a container health check.
 #include <cstdio>
 
+#include "absl/strings/str_cat.h"
 #include "client/channel.h"
 #include "client/commands.h"
+#include "client/output.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 
 namespace kplan::client {
@@ -19,12 +22,17 @@ int RunHealth(const std::vector<std::string>& args) {
   grpc::health::v1::HealthCheckResponse response;
   grpc::Status status = stub->Check(&context, request, &response);
   if (!status.ok()) return ReportError(status);
-  std::printf("%s\n", grpc::health::v1::HealthCheckResponse::ServingStatus_Name(
-                          response.status())
-                          .c_str());
-  return response.status() == grpc::health::v1::HealthCheckResponse::SERVING
-             ? kExitOk
-             : kExitFailure;
+  using Response = grpc::health::v1::HealthCheckResponse;
+  if (Jsonl()) {
+    if (!PrintJsonLine(response)) return kExitFailure;
+  } else {
+    const std::string name =
+        Response::ServingStatus_IsValid(response.status())
+            ? Response::ServingStatus_Name(response.status())
+            : absl::StrCat(response.status());
+    std::printf("%s\n", name.c_str());
+  }
+  return response.status() == Response::SERVING ? kExitOk : kExitFailure;
 }
 
 }  // namespace kplan::client

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <cstdio>
 #include <memory>
@@ -26,20 +27,22 @@
 #include "absl/strings/str_cat.h"
 #include "absl/time/time.h"
 #include "client/channel.h"
+#include "client/command_line.h"
 #include "client/commands.h"
 #include "client/loadtest_report.h"
+#include "client/output.h"
 #include "client/request_flags.h"
 #include "client/rss_probe.h"
 #include "kplan/v1/planner.grpc.pb.h"
 
-ABSL_DECLARE_FLAG(std::string, format);
 ABSL_DECLARE_FLAG(std::string, mode);
 
-ABSL_FLAG(int, streams, 8, "loadtest: concurrent COPS streams");
-ABSL_FLAG(double, unary_rate, 0, "loadtest: unary requests per second");
+ABSL_FLAG(int, streams, 8, "loadtest: concurrent COPS streams, >= 0");
+ABSL_FLAG(double, unary_rate, 0,
+          "loadtest: unary requests per second, finite and >= 0");
 ABSL_FLAG(absl::Duration, duration, absl::Seconds(10),
-          "loadtest: how long new requests are started, e.g. 60s");
-ABSL_FLAG(int, server_pid, 0,
+          "loadtest: how long new requests are started, > 0, e.g. 60s");
+ABSL_FLAG(std::optional<int>, server_pid, std::nullopt,
           "loadtest: sample this local process's RSS (/proc/PID/status)");
 ABSL_FLAG(std::string, metrics_url, "",
           "loadtest: sample RSS from the server's Prometheus endpoint, "
@@ -80,7 +83,9 @@ absl::StatusOr<v1::CopsRequest> BuildCops() {
   if (request.estimator().table().empty()) {
     request.mutable_estimator()->set_table("ctm-b4-d12");
   }
-  ApplyBudgetFlags(request.mutable_budget());
+  if (absl::Status s = ApplyBudgetFlags(request.mutable_budget()); !s.ok()) {
+    return s;
+  }
   if (!request.budget().has_max_results()) {
     request.mutable_budget()->set_max_results(30);
   }
@@ -88,12 +93,12 @@ absl::StatusOr<v1::CopsRequest> BuildCops() {
   if (mode == "exact") {
     request.set_mode(v1::COPS_MODE_EXACT);
   } else if (mode == "paper") {
-    if (request.mode() == v1::COPS_MODE_UNSPECIFIED) {
-      request.set_mode(v1::COPS_MODE_PAPER);
-    }
-  } else {
-    return absl::InvalidArgumentError("--mode must be paper or exact, got " +
-                                      mode);
+    request.set_mode(v1::COPS_MODE_PAPER);
+  } else if (!mode.empty()) {
+    return FlagError("mode", "paper or exact");
+  }
+  if (request.mode() == v1::COPS_MODE_UNSPECIFIED) {
+    request.set_mode(v1::COPS_MODE_PAPER);
   }
   return request;
 }
@@ -240,21 +245,29 @@ void StreamLoop(v1::Planner::Stub& stub, const v1::CopsRequest& request,
 
 int RunLoadtest(const std::vector<std::string>& args) {
   if (!args.empty()) return UsageError("loadtest takes no arguments");
-  const std::string format = absl::GetFlag(FLAGS_format);
-  const bool json = format == "json" || format == "jsonl";
-  if (!json && format != "text") {
-    return UsageError("--format must be text or json, got " + format);
-  }
   const int streams = absl::GetFlag(FLAGS_streams);
   const double rate = absl::GetFlag(FLAGS_unary_rate);
   const absl::Duration duration = absl::GetFlag(FLAGS_duration);
-  if (streams < 0 || rate < 0 || duration <= absl::ZeroDuration()) {
+  if (streams < 0) {
+    return UsageError(std::string(FlagError("streams", ">= 0").message()));
+  }
+  if (!(std::isfinite(rate) && rate >= 0)) {
     return UsageError(
-        "--streams and --unary_rate must be >= 0, --duration > 0");
+        std::string(FlagError("unary_rate", "finite and >= 0").message()));
+  }
+  if (duration <= absl::ZeroDuration() ||
+      duration == absl::InfiniteDuration()) {
+    return UsageError(
+        std::string(FlagError("duration", "finite and > 0").message()));
+  }
+  absl::StatusOr<std::optional<int>> pid = FlagAtLeast(FLAGS_server_pid, 1);
+  if (!pid.ok()) return UsageError(std::string(pid.status().message()));
+  if (pid->has_value() && !absl::GetFlag(FLAGS_metrics_url).empty()) {
+    return UsageError("give --server_pid or --metrics_url, not both");
   }
   std::optional<RssProbe> probe;
-  if (absl::GetFlag(FLAGS_server_pid) > 0) {
-    probe = RssProbe::ForPid(absl::GetFlag(FLAGS_server_pid));
+  if (pid->has_value()) {
+    probe = RssProbe::ForPid(**pid);
   } else if (!absl::GetFlag(FLAGS_metrics_url).empty()) {
     absl::StatusOr<RssProbe> p =
         RssProbe::ForMetricsUrl(absl::GetFlag(FLAGS_metrics_url));
@@ -274,11 +287,11 @@ int RunLoadtest(const std::vector<std::string>& args) {
     if (!s.ok()) return ReportError(s);
   }
   if (streams > info.limits().max_concurrent_searches()) {
-    std::fprintf(stderr,
-                 "kplan: --streams %d exceeds the server's "
-                 "--max_concurrent_searches %d: the excess streams are "
-                 "refused with RESOURCE_EXHAUSTED (counted as errors)\n",
-                 streams, info.limits().max_concurrent_searches());
+    Note(absl::StrCat("--streams ", streams,
+                      " exceeds the server's --max_concurrent_searches ",
+                      info.limits().max_concurrent_searches(),
+                      ": the excess streams are refused with "
+                      "RESOURCE_EXHAUSTED (counted as errors)"));
   }
   int alphabet = 2;
   for (const v1::TableInfo& t : info.tables()) {
@@ -366,7 +379,11 @@ int RunLoadtest(const std::vector<std::string>& args) {
   }
   const bool growing = JudgeRss(report.rss_bytes).growing;
   const bool failed = report.errors_total() > 0;
-  std::fputs((json ? RenderJson(report) : RenderText(report)).c_str(), stdout);
+  if (Jsonl()) {
+    if (!PrintJsonLine(ReportMessage(report))) return kExitFailure;
+  } else {
+    std::fputs(RenderText(report).c_str(), stdout);
+  }
   return failed || growing ? kExitFailure : kExitOk;
 }
 

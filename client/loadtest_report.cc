@@ -14,19 +14,6 @@ constexpr double kMiB = 1024.0 * 1024.0;
 
 double Rate(int64_t n, double seconds) { return seconds > 0 ? n / seconds : 0; }
 
-std::string JsonString(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) {
-      absl::StrAppendFormat(&out, "\\u%04x", c);
-      continue;
-    }
-    out += c;
-  }
-  return out + "\"";
-}
-
 }  // namespace
 
 int64_t KindStats::errors_total() const {
@@ -150,56 +137,51 @@ std::string RenderText(LoadReport r) {
   return out;
 }
 
-std::string RenderJson(LoadReport r) {
-  std::string out = absl::StrFormat(
-      "{\"streams\":%d,\"unary_rate\":%.17g,\"duration_seconds\":%.17g,"
-      "\"request\":%s,\"elapsed_seconds\":%.6f,\"streams_completed\":%d,"
-      "\"results\":%d,\"unary_sent\":%d,\"unary_late\":%d,"
-      "\"unary_skipped\":%d,\"streams_per_second\":%.3f,"
-      "\"results_per_second\":%.3f,\"unary_per_second\":%.3f,"
-      "\"errors\":%d,\"kinds\":{",
-      r.streams, r.unary_rate, r.duration_seconds, JsonString(r.request),
-      r.elapsed_seconds, r.streams_completed, r.results, r.unary_sent,
-      r.unary_late, r.unary_skipped,
-      Rate(r.streams_completed, r.elapsed_seconds),
-      Rate(r.results, r.elapsed_seconds), Rate(r.unary_sent, r.elapsed_seconds),
-      r.errors_total());
-  bool first = true;
+v1::LoadtestReport ReportMessage(LoadReport r) {
+  v1::LoadtestReport out;
+  out.set_streams(r.streams);
+  out.set_unary_rate(r.unary_rate);
+  out.set_duration_seconds(r.duration_seconds);
+  out.set_request(r.request);
+  out.set_elapsed_seconds(r.elapsed_seconds);
+  out.set_streams_completed(r.streams_completed);
+  out.set_results(r.results);
+  out.set_unary_sent(r.unary_sent);
+  out.set_unary_late(r.unary_late);
+  out.set_unary_skipped(r.unary_skipped);
+  out.set_streams_per_second(Rate(r.streams_completed, r.elapsed_seconds));
+  out.set_results_per_second(Rate(r.results, r.elapsed_seconds));
+  out.set_unary_per_second(Rate(r.unary_sent, r.elapsed_seconds));
+  out.set_errors(r.errors_total());
   for (auto& [kind, stats] : r.kinds) {
-    std::vector<std::string> errors;
+    v1::LoadtestKindStats& k = (*out.mutable_kinds())[kind];
+    k.set_ok(static_cast<int64_t>(stats.latencies_ms.size()));
+    k.set_p50_ms(Percentile(stats.latencies_ms, 50));
+    k.set_p99_ms(Percentile(stats.latencies_ms, 99));
+    k.set_max_ms(Percentile(stats.latencies_ms, 100));
     for (const auto& [code, count] : stats.errors) {
-      errors.push_back(absl::StrCat(JsonString(code), ":", count));
+      (*k.mutable_errors())[code] = count;
     }
-    const size_t ok = stats.latencies_ms.size();
-    const double p50 = Percentile(stats.latencies_ms, 50);
-    const double p99 = Percentile(stats.latencies_ms, 99);
-    const double max = Percentile(stats.latencies_ms, 100);
-    absl::StrAppendFormat(&out,
-                          "%s%s:{\"ok\":%d,\"p50_ms\":%.6f,\"p99_ms\":%.6f,"
-                          "\"max_ms\":%.6f,\"errors\":{%s}}",
-                          first ? "" : ",", JsonString(kind), ok, p50, p99, max,
-                          absl::StrJoin(errors, ","));
-    first = false;
   }
-  absl::StrAppend(&out, "}");
   if (!r.rss_source.empty()) {
-    std::vector<std::string> samples;
-    for (double b : r.rss_bytes) samples.push_back(absl::StrFormat("%.0f", b));
+    v1::LoadtestRss* rss = out.mutable_rss();
+    rss->set_source(r.rss_source);
+    for (double b : r.rss_bytes) rss->add_bytes(b);
+    rss->set_error(r.rss_error);
     const RssVerdict v = JudgeRss(r.rss_bytes);
-    absl::StrAppendFormat(
-        &out,
-        ",\"rss\":{\"source\":%s,\"bytes\":[%s],\"error\":%s,"
-        "\"verdict\":%s,\"growth_last_half_bytes\":%.0f,\"slope_t\":%.3f,"
-        "\"median_first_half_bytes\":%.0f,\"median_second_half_bytes\":%.0f,"
-        "\"peak_bytes\":%.0f,\"idle_bytes\":%.0f}",
-        JsonString(r.rss_source), absl::StrJoin(samples, ","),
-        JsonString(r.rss_error),
-        !v.valid ? "\"unknown\"" : (v.growing ? "\"growing\"" : "\"flat\""),
-        v.growth_last_half_bytes, std::isfinite(v.slope_t) ? v.slope_t : 1e9,
-        v.first_half_bytes, v.second_half_bytes, v.peak_bytes,
-        r.rss_idle_bytes);
+    rss->set_verdict(!v.valid    ? v1::LOADTEST_RSS_VERDICT_UNKNOWN
+                     : v.growing ? v1::LOADTEST_RSS_VERDICT_GROWING
+                                 : v1::LOADTEST_RSS_VERDICT_FLAT);
+    rss->set_start_bytes(v.start_bytes);
+    rss->set_end_bytes(v.end_bytes);
+    rss->set_peak_bytes(v.peak_bytes);
+    rss->set_median_first_half_bytes(v.first_half_bytes);
+    rss->set_median_second_half_bytes(v.second_half_bytes);
+    rss->set_growth_last_half_bytes(v.growth_last_half_bytes);
+    rss->set_slope_t(v.slope_t);
+    rss->set_idle_bytes(r.rss_idle_bytes);
   }
-  return out + "}\n";
+  return out;
 }
 
 }  // namespace kplan::client

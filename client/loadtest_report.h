@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "kplan/v1/cli.pb.h"
+
 namespace kplan::client {
 
 // One kind of request ("cops", "estimate", ...).
@@ -67,7 +69,10 @@ RssVerdict JudgeRss(const std::vector<double>& samples);
 double Percentile(std::vector<double>& values, double p);
 
 std::string RenderText(LoadReport report);
-std::string RenderJson(LoadReport report);
+// The report as printed by --format jsonl: settings, throughput, latency
+// percentiles and errors per kind, and (with a probe) the RSS series and
+// its verdict.
+v1::LoadtestReport ReportMessage(LoadReport report);
 
 }  // namespace kplan::client
 

@@ -6,13 +6,16 @@
 //   kplan cops --preset eval1 --grid 10 --table ctm-b5-d12 [--mode exact]
 //   kplan loadtest --streams 64 --unary_rate 1000 --duration 60s
 #include <cstdio>
+#include <iostream>
 #include <string>
 #include <vector>
 
-#include "absl/flags/parse.h"
+#include "absl/flags/internal/usage.h"
 #include "absl/flags/usage.h"
 #include "client/channel.h"
+#include "client/command_line.h"
 #include "client/commands.h"
+#include "client/output.h"
 
 namespace {
 
@@ -34,14 +37,29 @@ constexpr char kUsage[] =
     "\n"
     "Automata: --spec FILE.json (the request in protobuf JSON), or grid\n"
     "shortcuts --preset eval1|eval2-corner|eval2-center, --grid N,\n"
-    "--goal corner|center|X,Y, --actions 4|5|8|9, --horizon T.\n"
-    "Output: --format text|jsonl, --svg FILE.\n"
+    "--goal corner|center|X,Y, --start X,Y, --actions 4|5|8|9, --horizon T;\n"
+    "--start_cell X,Y (solve, cops, plan) and --starts 'X,Y;X,Y' (scap)\n"
+    "pick start cells.\n"
     "\n"
-    "Exit status: 0 on success, also when a cops or plan search stops at its\n"
-    "node or memory budget (--max_nodes, --max_memory_bytes): the sequences\n"
-    "found are printed, then a note on stderr names the budget; 1 when the\n"
-    "server or the RPC failed (the status and message go to stderr; a\n"
-    "deadline, --timeout_ms, is DEADLINE_EXCEEDED); 2 on bad usage.\n"
+    "Output: --format text (for people) or --format jsonl (for scripts):\n"
+    "every stdout line is one protobuf message in the JSON mapping, with the\n"
+    ".proto field names and every field; 64-bit integers are strings,\n"
+    "non-finite doubles \"Infinity\", \"-Infinity\" or \"NaN\". cops and plan\n"
+    "print each CopsResponse/PlanResponse as received, scap each\n"
+    "ScapResponse, solve one SolveOptimalResponse, tables one\n"
+    "ListTablesResponse, health one grpc.health.v1.HealthCheckResponse,\n"
+    "complexity one kplan.v1.SequenceComplexity per sequence, loadtest one\n"
+    "kplan.v1.LoadtestReport. An error is one kplan.v1.CliError line on\n"
+    "stderr. --svg FILE also writes a figure.\n"
+    "\n"
+    "Exit status: 0 on success (also for --help and --helpfull), also when a\n"
+    "cops or plan search stops at its node or memory budget (--max_nodes,\n"
+    "--max_memory_bytes): the sequences found are printed, then (text) a\n"
+    "note on stderr names the budget; 1 when the server or the RPC failed\n"
+    "(the status and message go to stderr; a deadline, --timeout_ms, is\n"
+    "DEADLINE_EXCEEDED) or health is not SERVING; 2 on bad usage: an unknown\n"
+    "subcommand or flag, a flag value that does not parse or is out of\n"
+    "range (the message names the flag and the value given).\n"
     "\n"
     "Common flags: --server HOST:PORT (default localhost:50051), "
     "--timeout_ms N.\nRun with --helpfull for every flag.";
@@ -50,13 +68,30 @@ constexpr char kUsage[] =
 
 int main(int argc, char** argv) {
   absl::SetProgramUsageMessage(kUsage);
-  std::vector<char*> positional = absl::ParseCommandLine(argc, argv);
-  if (positional.size() < 2) {
-    std::fprintf(stderr, "%s\n", kUsage);
-    return kplan::client::kExitUsage;
+  absl::StatusOr<std::vector<std::string>> positional =
+      kplan::client::ParseCommandLine(argc, argv);
+  if (!positional.ok()) {
+    return kplan::client::UsageError(
+        std::string(positional.status().message()));
   }
-  const std::string command = positional[1];
-  const std::vector<std::string> args(positional.begin() + 2, positional.end());
+  if (absl::Status s = kplan::client::CheckFormat(); !s.ok()) {
+    return kplan::client::UsageError(std::string(s.message()));
+  }
+  // --help, --helpfull, --version ...: printed on stdout, exit 0.
+  if (absl::flags_internal::HandleUsageFlags(std::cout, kUsage) != -1) {
+    std::cout.flush();
+    return kplan::client::kExitOk;
+  }
+  if (positional->empty()) {
+    return kplan::client::UsageError(
+        "no subcommand: kplan SUBCOMMAND [flags] [args]; run kplan --help");
+  }
+  if (absl::Status s = kplan::client::CheckChannelFlags(); !s.ok()) {
+    return kplan::client::UsageError(std::string(s.message()));
+  }
+  const std::string command = (*positional)[0];
+  const std::vector<std::string> args(positional->begin() + 1,
+                                      positional->end());
   if (command == "complexity") return kplan::client::RunComplexity(args);
   if (command == "tables") return kplan::client::RunTables(args);
   if (command == "health") return kplan::client::RunHealth(args);

@@ -11,15 +11,6 @@
 namespace kplan::client {
 namespace {
 
-std::string JsonString(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out.push_back('\\');
-    out.push_back(c);
-  }
-  return out + "\"";
-}
-
 // Room outline, obstacles and goals of one panel at (x0, y0), `cell` px.
 void DrawRoom(const v1::GridWorld& g, double x0, double y0, double cell,
               std::string* svg) {
@@ -105,18 +96,33 @@ std::string SvgTrajectories(const v1::GridWorld& g,
   return svg + "</svg>\n";
 }
 
-std::string SvgHeatMap(const v1::GridWorld& g,
-                       const std::vector<double>& values,
-                       const std::vector<Path>& paths,
-                       const std::vector<std::string>& labels,
-                       const std::string& title) {
+std::string SvgHeatMap(
+    const v1::GridWorld& g, const std::vector<double>& values,
+    const google::protobuf::RepeatedPtrField<v1::Cell>& state_cells,
+    const std::vector<Path>& paths, const std::vector<std::string>& labels,
+    const std::string& title) {
   const double size = 480, cell = size / std::max(g.width(), g.height());
   const double pad = 30;
+  // value_at[y - 1][x - 1]: the value drawn in cell (x, y), NaN for none.
+  std::vector<std::vector<double>> value_at(
+      std::max(g.height(), 0),
+      std::vector<double>(std::max(g.width(), 0), NAN));
+  const int states = std::min<int>(values.size(), state_cells.size());
+  for (int s = 0; s < states; ++s) {
+    const v1::Cell& c = state_cells[s];
+    if (c.x() < 1 || c.x() > g.width() || c.y() < 1 || c.y() > g.height()) {
+      continue;
+    }
+    double& v = value_at[c.y() - 1][c.x() - 1];
+    if (std::isnan(v) || values[s] > v) v = values[s];
+  }
   double lo = INFINITY, hi = -INFINITY;
-  for (double v : values) {
-    if (std::isfinite(v)) {
-      lo = std::min(lo, v);
-      hi = std::max(hi, v);
+  for (const std::vector<double>& row : value_at) {
+    for (double v : row) {
+      if (std::isfinite(v)) {
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+      }
     }
   }
   std::string svg = absl::StrFormat(
@@ -128,9 +134,9 @@ std::string SvgHeatMap(const v1::GridWorld& g,
   // 64 colour levels; a run of equal colour in a row is one rectangle, which
   // keeps a 60 x 60 map small.
   auto fill_of = [&](int x, int y) -> std::string {
-    const size_t s = static_cast<size_t>((y - 1) * g.width() + (x - 1));
-    if (s >= values.size() || !std::isfinite(values[s])) return "#bbbbbb";
-    const double raw = hi > lo ? (values[s] - lo) / (hi - lo) : 1.0;
+    const double v = value_at[y - 1][x - 1];
+    if (!std::isfinite(v)) return "#bbbbbb";
+    const double raw = hi > lo ? (v - lo) / (hi - lo) : 1.0;
     const double f = std::round(raw * 63) / 63;
     return absl::StrFormat(
         "rgb(%d,%d,%d)", static_cast<int>(40 + 200 * f),
@@ -169,107 +175,11 @@ std::string SvgHeatMap(const v1::GridWorld& g,
   return svg + "</svg>\n";
 }
 
-namespace {
-
-std::string JsonDouble(double v) {
-  if (std::isnan(v)) return "null";
-  if (std::isinf(v)) return v > 0 ? "\"Infinity\"" : "\"-Infinity\"";
-  return absl::StrFormat("%.17g", v);
-}
-
-template <typename Numbers>
-std::string JsonDoubles(const Numbers& values) {
-  std::vector<std::string> out;
-  for (double v : values) out.push_back(JsonDouble(v));
-  return absl::StrCat("[", absl::StrJoin(out, ","), "]");
-}
-
-std::string JsonCells(
-    const google::protobuf::RepeatedPtrField<v1::Cell>& cells) {
-  std::vector<std::string> out;
-  for (const v1::Cell& c : cells) {
-    out.push_back(absl::StrFormat("[%d,%d]", c.x(), c.y()));
-  }
-  return absl::StrCat("[", absl::StrJoin(out, ","), "]");
-}
-
-std::string JsonNames(
-    const google::protobuf::RepeatedPtrField<std::string>& names) {
-  std::vector<std::string> out;
-  for (const std::string& n : names) out.push_back(JsonString(n));
-  return absl::StrCat("[", absl::StrJoin(out, ","), "]");
-}
-
-// The names of `actions`: `own` when the message carries them, else looked
-// up in `table` (an index outside it shows as the index).
-std::string JsonActionNames(
-    const google::protobuf::RepeatedField<int32_t>& actions,
-    const google::protobuf::RepeatedPtrField<std::string>& own,
-    const google::protobuf::RepeatedPtrField<std::string>& table) {
-  if (!own.empty() || table.empty()) return JsonNames(own);
-  std::vector<std::string> out;
-  for (int32_t a : actions) {
-    out.push_back(
-        JsonString(a >= 0 && a < table.size() ? table[a] : absl::StrCat(a)));
-  }
-  return absl::StrCat("[", absl::StrJoin(out, ","), "]");
-}
-
-}  // namespace
-
-std::string JsonScapPlan(
-    const v1::ScapPlan& p,
-    const google::protobuf::RepeatedPtrField<std::string>& action_names) {
-  return absl::StrFormat(
-      "{\"start_state\":%d,\"feasible\":%s,\"reward\":%s,\"objective\":%s,"
-      "\"stage_complexity\":%s,\"actions\":%s,\"digits\":%s,"
-      "\"states\":[%s],\"cells\":%s}",
-      p.start_state(), p.feasible() ? "true" : "false", JsonDouble(p.reward()),
-      JsonDouble(p.objective()), JsonDoubles(p.stage_complexity()),
-      JsonActionNames(p.actions(), p.action_names(), action_names),
-      JsonString(p.digits()), absl::StrJoin(p.states(), ","),
-      JsonCells(p.cells()));
-}
-
-std::string JsonScapSummary(const v1::ScapResult& r, bool values) {
-  std::string out = absl::StrFormat(
-      "{\"summary\":{\"admissible_sequences\":[%s],\"stage_lengths\":[%s],"
-      "\"elapsed_seconds\":%.6f",
-      absl::StrJoin(r.admissible_sequences(), ","),
-      absl::StrJoin(r.stage_lengths(), ","), r.elapsed_seconds());
-  if (values) absl::StrAppend(&out, ",\"values\":", JsonDoubles(r.values()));
-  return out + "}}";
-}
-
-std::string JsonSolution(
-    const v1::Solution& s,
-    const google::protobuf::RepeatedPtrField<std::string>& action_names) {
-  return absl::StrFormat(
-      "{\"rank\":%d,\"complexity\":%s,\"reward\":%s,\"objective\":%s,"
-      "\"actions\":%s,\"digits\":%s,\"states\":[%s],\"cells\":%s,"
-      "\"nodes_expanded\":%d,\"elapsed_seconds\":%.6f}",
-      s.rank(), JsonDouble(s.complexity()), JsonDouble(s.reward()),
-      JsonDouble(s.objective()),
-      JsonActionNames(s.actions(), s.action_names(), action_names),
-      JsonString(s.digits()), absl::StrJoin(s.states(), ","),
-      JsonCells(s.cells()), s.nodes_expanded(), s.elapsed_seconds());
-}
-
 std::string StopName(v1::StopReason reason) {
+  if (!v1::StopReason_IsValid(reason)) return absl::StrCat(reason);
   const std::string& name = v1::StopReason_Name(reason);
   constexpr absl::string_view kPrefix = "STOP_REASON_";
   return absl::StartsWith(name, kPrefix) ? name.substr(kPrefix.size()) : name;
-}
-
-std::string JsonSearchSummary(const v1::Summary& summary) {
-  const v1::Progress& p = summary.progress();
-  return absl::StrFormat(
-      "{\"summary\":{\"stop_reason\":\"%s\",\"solutions\":%d,"
-      "\"nodes_expanded\":%d,\"elapsed_seconds\":%.6f,"
-      "\"optimal_reward\":%s,\"bytes_per_node\":%d,\"action_names\":%s}}",
-      StopName(summary.stop_reason()), p.solutions(), p.nodes_expanded(),
-      p.elapsed_seconds(), JsonDouble(summary.optimal_reward()),
-      summary.bytes_per_node(), JsonNames(summary.action_names()));
 }
 
 std::string BudgetStopNote(const v1::Summary& summary) {

@@ -1,6 +1,7 @@
-// Renderings of planning results for people and scripts: ASCII rooms, SVG
-// figures like the paper's (trajectories, Fig. 1; value heat maps with
-// trajectories, Figs. 2-3) and JSON lines. Pure functions.
+// Renderings of planning results for people: ASCII rooms, SVG figures like
+// the paper's (trajectories, Fig. 1; value heat maps with trajectories,
+// Figs. 2-3) and names of enum values. Pure functions. (Scripts get the
+// messages themselves: client/output.h.)
 #ifndef KPLAN_CLIENT_RENDER_H_
 #define KPLAN_CLIENT_RENDER_H_
 
@@ -23,27 +24,17 @@ std::string SvgTrajectories(const v1::GridWorld& grid,
                             const std::vector<Path>& paths,
                             const std::vector<std::string>& titles);
 
-// Cells coloured by value (blue low, red high; -inf grey) with paths on top.
-std::string SvgHeatMap(const v1::GridWorld& grid,
-                       const std::vector<double>& values,
-                       const std::vector<Path>& paths,
-                       const std::vector<std::string>& labels,
-                       const std::string& title);
+// Cells coloured by value (blue low, red high; -inf and cells without a
+// state grey) with paths on top: values[s] is drawn at state_cells[s] (the
+// response's state_cells; where several states share a cell, the highest).
+std::string SvgHeatMap(
+    const v1::GridWorld& grid, const std::vector<double>& values,
+    const google::protobuf::RepeatedPtrField<v1::Cell>& state_cells,
+    const std::vector<Path>& paths, const std::vector<std::string>& labels,
+    const std::string& title);
 
-// One JSON object: rank, complexity, reward, objective, actions (names),
-// digits, states, cells ([x, y] pairs), nodes_expanded, elapsed_seconds.
-// The names are the solution's own (the request set include_action_names)
-// or else `action_names[action]` (Summary.action_names, when known).
-std::string JsonSolution(
-    const v1::Solution& solution,
-    const google::protobuf::RepeatedPtrField<std::string>& action_names = {});
-
-// The Summary of a Cops or Plan stream as {"summary":{...}}: stop_reason,
-// solutions, nodes_expanded, elapsed_seconds, optimal_reward,
-// bytes_per_node, action_names.
-std::string JsonSearchSummary(const v1::Summary& summary);
-
-// The stop reason without its STOP_REASON_ prefix ("NODE_LIMIT").
+// The stop reason without its STOP_REASON_ prefix ("NODE_LIMIT"); a value
+// this client does not know (from a newer server) as its number ("7").
 std::string StopName(v1::StopReason reason);
 
 // For a search that stopped on its node or memory budget (a normal end:
@@ -52,17 +43,6 @@ std::string StopName(v1::StopReason reason);
 // (or that none was found yet).
 // Empty for every other stop reason.
 std::string BudgetStopNote(const v1::Summary& summary);
-
-// One JSON object per SCAP plan: start_state, feasible, reward, objective,
-// stage_complexity, actions (names), digits, states, cells. The names are
-// the plan's own or else `action_names[action]` (ScapResult.action_names).
-std::string JsonScapPlan(
-    const v1::ScapPlan& plan,
-    const google::protobuf::RepeatedPtrField<std::string>& action_names = {});
-
-// The SCAP result's summary: admissible_sequences and stage_lengths per
-// stage, elapsed_seconds, and V_0 of every state when `values`.
-std::string JsonScapSummary(const v1::ScapResult& result, bool values);
 
 }  // namespace kplan::client
 

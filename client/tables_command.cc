@@ -1,8 +1,10 @@
-// kplan tables: the server's CTM tables, one per line.
+// kplan tables: the server's CTM tables, one per line (text), or the
+// ListTablesResponse (jsonl).
 #include <cstdio>
 
 #include "client/channel.h"
 #include "client/commands.h"
+#include "client/output.h"
 #include "kplan/v1/planner.grpc.pb.h"
 
 namespace kplan::client {
@@ -16,6 +18,7 @@ int RunTables(const std::vector<std::string>& args) {
   grpc::Status status =
       stub->ListTables(&context, v1::ListTablesRequest(), &response);
   if (!status.ok()) return ReportError(status);
+  if (Jsonl()) return PrintJsonLine(response) ? kExitOk : kExitFailure;
   std::printf("%-20s %8s %10s %10s  %s\n", "NAME", "ALPHABET", "MAX_LENGTH",
               "ROWS", "PROVENANCE");
   for (const v1::TableInfo& t : response.tables()) {

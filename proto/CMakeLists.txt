@@ -4,6 +4,7 @@ set(KPLAN_PROTOS
   kplan/v1/complexity.proto
   kplan/v1/planning.proto
   kplan/v1/planner.proto
+  kplan/v1/cli.proto
   grpc/health/v1/health.proto)
 
 add_library(kplan_proto STATIC ${KPLAN_PROTOS})

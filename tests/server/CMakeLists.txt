@@ -24,6 +24,14 @@ target_compile_definitions(cli_test PRIVATE
   KPLAN_CLI_BINARY="$<TARGET_FILE:kplan>")
 add_dependencies(cli_test kplan-server kplan)
 
+# Every subcommand's --format jsonl output parsed back into its message.
+kplan_add_test(cli_jsonl_test SOURCES cli_jsonl_test.cc
+  LIBS kplan_server_test_support kplan_proto)
+target_compile_definitions(cli_jsonl_test PRIVATE
+  KPLAN_SERVER_BINARY="$<TARGET_FILE:kplan-server>"
+  KPLAN_CLI_BINARY="$<TARGET_FILE:kplan>")
+add_dependencies(cli_jsonl_test kplan-server kplan)
+
 kplan_add_test(fault_test SOURCES fault_test.cc
   LIBS kplan_server_test_support kplan_server_scrape kplan_proto)
 target_compile_definitions(fault_test PRIVATE

@@ -1,5 +1,6 @@
 // The kplan CLI against a real kplan-server: output format, input order,
-// errors on stderr with a non-zero exit.
+// errors on stderr with a non-zero exit, flag values refused with exit 2.
+// (cli_jsonl_test.cc parses the --format jsonl output of every subcommand.)
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -13,7 +14,9 @@
 #include "absl/strings/str_split.h"
 #include "core/complexity/bdm.h"
 #include "gmock/gmock.h"
+#include "google/protobuf/util/json_util.h"
 #include "gtest/gtest.h"
+#include "kplan/v1/cli.pb.h"
 #include "support/sanitized.h"
 #include "test_server.h"
 
@@ -123,17 +126,19 @@ TEST_F(CliTest, CopsStreamsTextAndJsonLines) {
   EXPECT_THAT(text.out, HasSubstr("stopped: FOUND_K after 3 solutions"));
   EXPECT_THAT(text.out, HasSubstr("S"));  // the room with the first path
   EXPECT_THAT(text.out, HasSubstr("G"));
+  // One CopsResponse per line (cli_jsonl_test.cc parses them).
   Result jsonl = RunCli(Server() + " cops --format=jsonl" + room);
   ASSERT_EQ(jsonl.exit_code, 0) << jsonl.err;
   std::vector<std::string> lines =
       absl::StrSplit(jsonl.out, '\n', absl::SkipEmpty());
   ASSERT_EQ(lines.size(), 4u);
   for (int i = 0; i < 3; ++i) {
-    EXPECT_THAT(lines[i], HasSubstr(absl::StrCat("{\"rank\":", i + 1)));
-    EXPECT_THAT(lines[i], HasSubstr("\"actions\":[\""));
+    EXPECT_THAT(lines[i], HasSubstr(absl::StrCat("{\"solution\":{\"rank\":\"",
+                                                 i + 1, "\"")));
+    EXPECT_THAT(lines[i], HasSubstr("\"actions\":["));
     EXPECT_THAT(lines[i], HasSubstr("\"states\":[0,"));
   }
-  EXPECT_THAT(lines[3], HasSubstr("\"stop_reason\":\"FOUND_K\""));
+  EXPECT_THAT(lines[3], HasSubstr("\"stop_reason\":\"STOP_REASON_FOUND_K\""));
   const std::string svg = ::testing::TempDir() + "/kplan-cops-test.svg";
   Result fig = RunCli(Server() + " cops --svg=" + svg + room);
   ASSERT_EQ(fig.exit_code, 0) << fig.err;
@@ -161,9 +166,11 @@ TEST_F(CliTest, BudgetStopPrintsTheResultsAndANoteAndExitsZero) {
   std::vector<std::string> lines =
       absl::StrSplit(jsonl.out, '\n', absl::SkipEmpty());
   ASSERT_GE(lines.size(), 2u);
-  EXPECT_THAT(lines[0], HasSubstr("{\"rank\":1,"));
-  EXPECT_THAT(lines.back(), HasSubstr("\"stop_reason\":\"NODE_LIMIT\""));
-  EXPECT_THAT(jsonl.err, HasSubstr("node budget"));
+  EXPECT_THAT(lines[0], HasSubstr("{\"solution\":{\"rank\":\"1\","));
+  EXPECT_THAT(lines.back(),
+              HasSubstr("\"stop_reason\":\"STOP_REASON_NODE_LIMIT\""));
+  // In jsonl the summary's stop_reason says it; stderr stays empty.
+  EXPECT_EQ(jsonl.err, "");
 
   Result memory = RunCli(Server() +
                          " cops --preset=eval1 --grid=12 --actions=4 "
@@ -175,28 +182,43 @@ TEST_F(CliTest, BudgetStopPrintsTheResultsAndANoteAndExitsZero) {
   EXPECT_THAT(memory.err, HasSubstr("--max_memory_bytes"));
 }
 
-// Solutions are printed with their action names in jsonl (the CLI asks for
-// them), and the summary line carries the automaton's names once.
+// The summary line carries the automaton's names once; solutions carry
+// them only with --action_names (include_action_names).
 TEST_F(CliTest, JsonLinesCarryActionNames) {
-  Result r = RunCli(Server() +
-                    " plan --format=jsonl --preset=eval1 --grid=5 --actions=4 "
-                    "--table=syn-b4 --block=8 --beta=0.02 --k=2");
+  const std::string plan =
+      " plan --format=jsonl --preset=eval1 --grid=5 --actions=4 "
+      "--table=syn-b4 --block=8 --beta=0.02 --k=2";
+  Result r = RunCli(Server() + plan);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::vector<std::string> lines =
       absl::StrSplit(r.out, '\n', absl::SkipEmpty());
   ASSERT_EQ(lines.size(), 3u);
   for (int i = 0; i < 2; ++i) {
-    EXPECT_THAT(lines[i],
-                ::testing::ContainsRegex("\"actions\":\\[\"(right|down)\""));
+    EXPECT_THAT(lines[i], HasSubstr("\"action_names\":[]"));
   }
   EXPECT_THAT(lines[2], HasSubstr("\"action_names\":[\"right\",\"down\","
                                   "\"left\",\"up\"]"));
+  Result named = RunCli(Server() + plan + " --action_names");
+  ASSERT_EQ(named.exit_code, 0) << named.err;
+  lines = absl::StrSplit(named.out, '\n', absl::SkipEmpty());
+  ASSERT_EQ(lines.size(), 3u);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_THAT(lines[i], ::testing::ContainsRegex(
+                              "\"action_names\":\\[\"(right|down)\""));
+  }
 }
 
-TEST_F(CliTest, HelpDocumentsTheExitStatus) {
+TEST_F(CliTest, HelpDocumentsTheExitStatusAndExitsZero) {
   Result r = RunCli("--help");
-  EXPECT_THAT(r.out + r.err, HasSubstr("Exit status: 0 on success"));
-  EXPECT_THAT(r.out + r.err, HasSubstr("node or memory budget"));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("Exit status: 0 on success"));
+  EXPECT_THAT(r.out, HasSubstr("node or memory budget"));
+  EXPECT_THAT(r.out, HasSubstr("2 on bad usage"));
+  EXPECT_THAT(r.out, HasSubstr("kplan.v1.CliError"));
+  Result full = RunCli("--helpfull");
+  EXPECT_EQ(full.exit_code, 0) << full.err;
+  EXPECT_THAT(full.out, HasSubstr("--max_nodes"));
+  EXPECT_THAT(full.out, HasSubstr("--start_cell"));
 }
 
 TEST_F(CliTest, InvalidSpecIsReportedWithTheField) {
@@ -222,25 +244,130 @@ TEST_F(CliTest, LoadtestReportsThroughputLatencyAndServerRss) {
       Server(),
       " loadtest --preset eval1 --grid 6 --actions 4 --table syn-b4 "
       "--block 8 --k 5 --streams 2 --unary_rate 50 --duration 5s "
-      "--format json --metrics_url 127.0.0.1:",
+      "--format jsonl --metrics_url 127.0.0.1:",
       server_->process().metrics_port()));
-  EXPECT_THAT(r.out, HasSubstr("\"errors\":0,")) << r.err;
-  EXPECT_THAT(r.out, HasSubstr("\"cops\":{\"ok\":"));
-  EXPECT_THAT(r.out, HasSubstr("\"estimate\":{\"ok\":"));
-  EXPECT_THAT(r.out, HasSubstr("\"solve\":{\"ok\":"));
+  v1::LoadtestReport report;
+  google::protobuf::util::JsonParseOptions options;
+  options.ignore_unknown_fields = false;
+  ASSERT_TRUE(
+      google::protobuf::util::JsonStringToMessage(r.out, &report, options).ok())
+      << r.out << r.err;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1);
+  EXPECT_EQ(report.errors(), 0) << r.out;
+  for (const char* kind : {"cops", "cops_first_result", "estimate", "solve"}) {
+    ASSERT_TRUE(report.kinds().contains(kind)) << kind << ": " << r.out;
+    EXPECT_GT(report.kinds().at(kind).ok(), 0) << kind;
+    EXPECT_TRUE(report.kinds().at(kind).errors().empty()) << kind;
+  }
   // One RSS sample a second from the server's gauge, then a verdict.
-  EXPECT_THAT(r.out, HasSubstr("\"rss\":{\"source\":\"http://127.0.0.1:"));
-  EXPECT_THAT(r.out, ::testing::ContainsRegex("\"bytes\":\\[[0-9]+,"));
-  EXPECT_THAT(r.out, ::testing::ContainsRegex("\"verdict\":\"[a-z]+\""));
+  ASSERT_TRUE(report.has_rss()) << r.out;
+  EXPECT_THAT(report.rss().source(),
+              ::testing::StartsWith("http://127.0.0.1:"));
+  EXPECT_GE(report.rss().bytes_size(), 2);
+  for (double b : report.rss().bytes()) EXPECT_GT(b, 0);
   // Under ASan or TSan, RSS also holds the allocator's quarantine, which
   // fills up during a short run: the verdict (and with it the exit status)
   // only means something in a plain build.
   if (!testing::kSanitized) {
-    EXPECT_THAT(r.out, HasSubstr("\"verdict\":\"flat\"")) << r.out;
+    EXPECT_EQ(report.rss().verdict(), v1::LOADTEST_RSS_VERDICT_FLAT) << r.out;
     EXPECT_EQ(r.exit_code, 0) << r.err;
   }
-  Result bad = RunCli(Server() + " loadtest --format xml");
-  EXPECT_EQ(bad.exit_code, 2);
+  Result text = RunCli(Server() + " loadtest --format xml");
+  EXPECT_EQ(text.exit_code, 2);
+  EXPECT_THAT(text.err,
+              HasSubstr("--format must be text or jsonl, got \"xml\""));
+}
+
+// Every rejected flag value is bad usage (exit 2) and the message shows the
+// flag and the value as given. Checked before any connection: --server
+// points where nothing listens, so a value let through would exit 1.
+TEST(CliFlagsTest, RejectedValuesExitTwoAndEchoTheValue) {
+  const std::string none = "--server=127.0.0.1:1 --timeout_ms=2000 ";
+  const std::string room = " --preset=eval1 --grid=4 --actions=4 --table=t";
+  struct Case {
+    std::string args;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {"plan --beta=abc" + room, "--beta must be a number, got \"abc\""},
+      {"plan --beta=-1" + room, "--beta must be finite and >= 0, got -1"},
+      {"plan --beta=nan" + room, "--beta must be finite and >= 0, got nan"},
+      {"plan --beta=inf" + room, "--beta must be finite and >= 0, got inf"},
+      {"cops --nosuch" + room, "unknown flag --nosuch"},
+      {"cops --k=0" + room, "--k must be >= 1, got 0"},
+      {"cops --k=" + room, "--k must be an integer, got an empty value"},
+      {"cops --k=1.5" + room, "--k must be an integer, got \"1.5\""},
+      {"cops --max_nodes=-3" + room, "--max_nodes must be >= 1, got -3"},
+      {"cops --max_memory_bytes=0" + room,
+       "--max_memory_bytes must be >= 1, got 0"},
+      {"cops --progress_interval_ms=0" + room,
+       "--progress_interval_ms must be >= 1, got 0"},
+      {"cops --start_state=-2" + room, "--start_state must be >= 0, got -2"},
+      {"cops --start_cell=1" + room, "--start_cell takes cells X,Y"},
+      {"cops --start_state=1 --start_cell=1,1" + room,
+       "give --start_state or --start_cell, not both"},
+      {"cops --mode=fast" + room, "--mode must be paper or exact, got fast"},
+      {"solve --preset=eval1 --grid=-5", "--grid must be >= 1, got -5"},
+      {"solve --preset=eval1 --width=0", "--width must be >= 1, got 0"},
+      {"solve --preset=eval1 --height=-1", "--height must be >= 1, got -1"},
+      {"solve --preset=eval1 --horizon=-1", "--horizon must be >= 0, got -1"},
+      {"solve --preset=eval1 --actions=6",
+       "--actions must be 4, 5, 8 or 9, got 6"},
+      {"solve --preset=eval9",
+       "--preset must be eval1, eval2-corner or "
+       "eval2-center, got eval9"},
+      {"solve --preset=eval1 --goal=far", "--goal takes cells X,Y"},
+      {"cops --block=0" + room, "--block must be >= 1, got 0"},
+      {"cops --min_length=0" + room, "--min_length must be >= 1, got 0"},
+      {"cops --shift=-1" + room, "--shift must be >= 1, got -1"},
+      {"scap --limits=10 --margin=-1" + room,
+       "--margin must be finite and >= 0, got -1"},
+      {"scap --limits=10 --method=search --margin=-1" + room,
+       "--margin must be finite and >= 0, got -1"},
+      {"scap --margin=1" + room, "--method and --margin set hard limits"},
+      {"scap --limits=10 --stage_length=0" + room,
+       "--stage_length must be >= 1, got 0"},
+      {"scap --limits=1,x" + room, "--limits must be numbers"},
+      {"scap --limits=1 --starts=1,1;x" + room, "--starts takes cells X,Y"},
+      {"complexity --batch=0 01", "--batch must be >= 1, got 0"},
+      {"--timeout_ms=0 tables", "--timeout_ms must be >= 1"},
+      {"--format=yaml tables", "--format must be text or jsonl, got \"yaml\""},
+      {"--values=maybe solve", "--values must be true or false"},
+      {"--novalues=1 solve", "--novalues takes no value"},
+      {"--noserver tables", "unknown flag --noserver"},
+      {"--flagfile=/dev/null tables", "unknown flag --flagfile"},
+      {"loadtest --streams=-1", "--streams must be >= 0, got -1"},
+      {"loadtest --unary_rate=-5",
+       "--unary_rate must be finite and >= 0, got -5"},
+      {"loadtest --duration=0s", "--duration must be finite and > 0, got 0s"},
+      {"loadtest --duration=soon", "--duration must be a duration"},
+      {"loadtest --server_pid=0", "--server_pid must be >= 1, got 0"},
+      {"frobnicate", "unknown subcommand \"frobnicate\""},
+      {"", "no subcommand"},
+  };
+  for (const Case& c : cases) {
+    // Quoted for the shell (the cases hold no single quote).
+    std::string quoted;
+    for (absl::string_view arg :
+         absl::StrSplit(c.args, ' ', absl::SkipEmpty())) {
+      absl::StrAppend(&quoted, " '", arg, "'");
+    }
+    Result r = RunCli(none + quoted);
+    EXPECT_EQ(r.exit_code, 2) << c.args << "\n" << r.err;
+    EXPECT_THAT(r.err, HasSubstr(c.message)) << c.args;
+    EXPECT_EQ(r.out, "") << c.args;
+  }
+}
+
+TEST(CliFlagsTest, HelpExitsZeroAndServerErrorsExitOne) {
+  EXPECT_EQ(RunCli("--help").exit_code, 0);
+  EXPECT_EQ(RunCli("--helpfull").exit_code, 0);
+  EXPECT_EQ(RunCli("cops --help").exit_code, 0);
+  Result r = RunCli(
+      "--server=127.0.0.1:1 --timeout_ms=2000 solve "
+      "--preset=eval1 --grid=4");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.err, HasSubstr("kplan: UNAVAILABLE: "));
 }
 
 TEST(CliNoServerTest, UnreachableServerIsUnavailable) {
