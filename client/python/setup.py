@@ -60,12 +60,15 @@ def find_proto_dir():
 
 
 def find_tool(env, name, debian_package):
-    tool = os.environ.get(env) or shutil.which(name)
+    wanted = os.environ.get(env) or name
+    tool = shutil.which(wanted)
     if not tool:
         raise SetupError(
-            "kplan-client: %s not found (set %s or put it on PATH; on Debian "
-            "it is in the package %s, which tools/install-deps.sh installs)"
-            % (name, env, debian_package))
+            "kplan-client: %s not found (%s; set %s or put %s on PATH; on "
+            "Debian it is in the package %s, which tools/install-deps.sh "
+            "installs)" % (name, "$%s=%s is not an executable" % (env, wanted)
+                           if os.environ.get(env) else "not on PATH", env, name,
+                           debian_package))
     return tool
 
 

@@ -1,8 +1,9 @@
 """The Python caller (client/python), installed as a package, against a real
 kplan-server.
 
-    /usr/bin/python3 python_callers_test.py --server=BIN --client=client/python \\
-        --proto=proto --project_ctm=data/ctm --shared=../shared
+    /usr/bin/python3 python_callers_test.py --server=BIN \\
+        --client=client/python --proto=proto --project_ctm=data/ctm \\
+        --shared=../shared
 
 First it installs the package the way its README says, into a fresh
 virtual environment in a temp dir that sees the system's packages
@@ -454,9 +455,10 @@ class PackageTest(unittest.TestCase):
         for module in (kplan_client, kplan.v1.planning_pb2):
             path = os.path.realpath(module.__file__)
             self.assertTrue(path.startswith(site), (path, site))
+        imported = os.path.realpath(kplan_client.__file__)
         for source in (ARGS.client, ARGS.checkout):
-            self.assertFalse(os.path.realpath(kplan_client.__file__).startswith(
-                os.path.realpath(source) + os.sep))
+            self.assertFalse(imported.startswith(
+                os.path.realpath(source) + os.sep), imported)
         self.assertNotEqual(sys.prefix, sys.base_prefix, "not in a venv")
 
     def test_a_module_for_every_proto_with_every_message(self):
@@ -594,7 +596,8 @@ class PythonCallerTlsTest(unittest.TestCase):
 
 
 def proto_files():
-    return sorted(glob.glob(os.path.join(ARGS.proto, "kplan", "v1", "*.proto")))
+    return sorted(glob.glob(os.path.join(ARGS.proto, "kplan", "v1",
+                                         "*.proto")))
 
 
 def child_env():
@@ -609,8 +612,9 @@ def child_env():
 def pip(*args, python=None):
     """`python -m pip ARGS` offline, building with what the environment has
     (as the README's install command does)."""
-    command = [python or sys.executable, "-m", "pip"] + list(args[:1]) + [
-        "--no-build-isolation", "--no-index", "--no-cache-dir"] + list(args[1:])
+    command = [python or sys.executable, "-m", "pip", args[0],
+               "--no-build-isolation", "--no-index", "--no-cache-dir"]
+    command += list(args[1:])
     return subprocess.run(command, env=child_env(), cwd=ARGS.work,
                           capture_output=True, text=True, timeout=300)
 
@@ -676,7 +680,8 @@ def main():
     os.environ["PYTHONDONTWRITEBYTECODE"] = "1"
 
     if not ARGS.installed:
-        with tempfile.TemporaryDirectory(prefix="kplan-python-caller-") as work:
+        with tempfile.TemporaryDirectory(
+                prefix="kplan-python-caller-") as work:
             try:
                 checkout, python = install(work)
             except RuntimeError as e:
@@ -687,7 +692,8 @@ def main():
                            "--%s=%s" % (name, getattr(ARGS, name))
                            for name in ("server", "client", "proto",
                                         "project_ctm", "shared")] + rest
-            return subprocess.run(command, env=child_env(), cwd=work).returncode
+            return subprocess.run(command, env=child_env(),
+                                  cwd=work).returncode
 
     # The script's own folder is sys.path[0]; nothing there is importable
     # as kplan_client or kplan.
