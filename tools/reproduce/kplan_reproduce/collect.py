@@ -287,8 +287,8 @@ class Collector:
         levels = A.class_levels(classes, values, m)
         rec = dict(levels=levels, constant=values[0], classes=len(classes),
                    limits=A.choose_limits(levels, m),
-                   command=self.display(args, os.path.join(
-                       self.work, "classes-%d-%s.jsonl" % (m, st["key"]))),
+                   command=self.display(args) + "    # %d classes; kept as "
+                   "|A_k| per K in results.json" % len(classes),
                    seconds=dt, section=self.section)
         self.data.setdefault("admissible", {})[st["key"]] = rec
         # In the run list for its place among the commands; its messages

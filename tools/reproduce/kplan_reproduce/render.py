@@ -83,8 +83,10 @@ class Renderer:
                "Plans Using Kolmogorov Complexity* (CDC 2021), keeps every "
                "run's messages in one results file, checks the paper's "
                "claims against it and compares with the paper's Tables I–III "
-               "and Figs. 1–3. `tools/reproduce.sh --render-only RESULTS` "
-               "redraws this page and its figures from a results file.", "",
+               "and Figs. 1–3. With `--work DIR` the results stay in "
+               "`DIR/results.json`, and `tools/reproduce.sh --render-only "
+               "DIR/results.json` redraws this page and its figures from "
+               "them without a server.", "",
                "Every value that depends on timing (run times, dates, load) "
                "is written as `%s value` at the end of a cell or line; two "
                "runs on the same commit and machine differ only there "
