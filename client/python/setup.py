@@ -63,12 +63,12 @@ def find_tool(env, name, debian_package):
     wanted = os.environ.get(env) or name
     tool = shutil.which(wanted)
     if not tool:
+        why = ("$%s=%s is not an executable" % (env, wanted)
+               if os.environ.get(env) else "not on PATH")
         raise SetupError(
             "kplan-client: %s not found (%s; set %s or put %s on PATH; on "
             "Debian it is in the package %s, which tools/install-deps.sh "
-            "installs)" % (name, "$%s=%s is not an executable" % (env, wanted)
-                           if os.environ.get(env) else "not on PATH", env, name,
-                           debian_package))
+            "installs)" % (name, why, env, name, debian_package))
     return tool
 
 
