@@ -59,13 +59,24 @@ void DrawPath(const Path& path, double x0, double y0, double cell,
 }  // namespace
 
 std::string AsciiRoom(const v1::GridWorld& g, const Path& path) {
-  std::vector<std::string> rows(g.height(), std::string(g.width(), '.'));
-  for (const v1::Cell& c : g.obstacles()) rows[c.y() - 1][c.x() - 1] = '#';
+  std::vector<std::string> rows(std::max(g.height(), 0),
+                                std::string(std::max(g.width(), 0), '.'));
+  // Cells come from the server: one outside the room is not drawn.
+  auto put = [&](const v1::Cell& c, char ch) {
+    if (c.x() >= 1 && c.x() <= g.width() && c.y() >= 1 && c.y() <= g.height()) {
+      rows[c.y() - 1][c.x() - 1] = ch;
+    }
+  };
+  for (const v1::Cell& c : g.obstacles()) put(c, '#');
   for (size_t i = 0; i < path.size(); ++i) {
-    rows[path[i].y() - 1][path[i].x() - 1] = static_cast<char>('0' + i % 10);
+    put(path[i], static_cast<char>('0' + i % 10));
   }
-  for (const v1::Cell& c : g.goals()) rows[c.y() - 1][c.x() - 1] = 'G';
-  if (g.has_start()) rows[g.start().y() - 1][g.start().x() - 1] = 'S';
+  for (const v1::Cell& c : g.goals()) put(c, 'G');
+  if (!path.empty()) {
+    put(path[0], 'S');
+  } else if (g.has_start()) {
+    put(g.start(), 'S');
+  }
   std::string out;
   for (const std::string& row : rows) absl::StrAppend(&out, row, "\n");
   return out;

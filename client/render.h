@@ -15,8 +15,9 @@ namespace kplan::client {
 
 using Path = std::vector<v1::Cell>;
 
-// The room, '.' free, '#' obstacle, 'G' goal, 'S' start, and the path drawn
-// with the step index (mod 10) of its last visit to each cell.
+// The room, '.' free, '#' obstacle, 'G' goal, 'S' start (the path's first
+// cell, or the room's start without a path), and the path drawn with the
+// step index (mod 10) of its last visit to each cell.
 std::string AsciiRoom(const v1::GridWorld& grid, const Path& path);
 
 // Small multiples: one panel per path with its title.

@@ -10,11 +10,14 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
 #include "core/complexity/bdm.h"
 #include "gmock/gmock.h"
@@ -33,6 +36,7 @@ namespace {
 
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 struct Result {
   int exit_code;
@@ -382,6 +386,109 @@ TEST_F(CliJsonlTest, ActionNamesWithControlCharactersRoundTrip) {
     }
   }
   EXPECT_EQ(solutions, 2);
+}
+
+// The client numbers no states: start cells go to the server as cells
+// (--start_cell, --starts), the goal as a position (--goal corner|center),
+// and the server's answers carry cells beside states.
+TEST_F(CliJsonlTest, StartCellsAndGoalPositionsAreTheServers) {
+  Result solve = Jsonl({"solve", "--preset=eval1", "--grid=4", "--actions=4",
+                        "--start_cell=2,1", "--goal=center", "--values"});
+  ASSERT_EQ(solve.exit_code, 0) << solve.err;
+  std::vector<v1::SolveOptimalResponse> lines =
+      ParseLines<v1::SolveOptimalResponse>(solve.out);
+  ASSERT_EQ(lines.size(), 1u);
+  const v1::SolveOptimalResponse& r = lines[0];
+  EXPECT_EQ(r.start_cell().x(), 2);
+  EXPECT_EQ(r.start_cell().y(), 1);
+  ASSERT_EQ(r.grid().goals_size(), 1);
+  EXPECT_EQ(r.grid().goals(0).x(), 2);  // (4 + 1) / 2
+  EXPECT_EQ(r.grid().goals(0).y(), 2);
+  ASSERT_EQ(r.state_cells_size(), r.values_size());
+  ASSERT_EQ(r.values_size(), 16);
+  std::set<std::pair<int, int>> cells;
+  for (const v1::Cell& c : r.state_cells()) cells.insert({c.x(), c.y()});
+  EXPECT_EQ(cells.size(), 16u) << "one state per cell";
+  ASSERT_LT(r.start_state(), r.state_cells_size());
+  EXPECT_EQ(r.state_cells(r.start_state()).x(), 2);
+  EXPECT_EQ(r.state_cells(r.start_state()).y(), 1);
+
+  // A preset's size is the server's: the corner is the room's own.
+  Result corner =
+      Jsonl({"solve", "--preset=eval2-center", "--actions=4", "--goal=corner"});
+  ASSERT_EQ(corner.exit_code, 0) << corner.err;
+  std::vector<v1::SolveOptimalResponse> room =
+      ParseLines<v1::SolveOptimalResponse>(corner.out);
+  ASSERT_EQ(room.size(), 1u);
+  ASSERT_EQ(room[0].grid().goals_size(), 1);
+  EXPECT_EQ(room[0].grid().goals(0).x(), room[0].grid().width());
+  EXPECT_EQ(room[0].grid().goals(0).y(), room[0].grid().height());
+  EXPECT_GT(room[0].grid().width(), 4);
+
+  Result cops = Jsonl(Cat({"cops", "--start_cell=3,2"}, Room({"--k=1"})));
+  ASSERT_EQ(cops.exit_code, 0) << cops.err;
+  std::vector<v1::CopsResponse> events = ParseLines<v1::CopsResponse>(cops.out);
+  ASSERT_EQ(events.size(), 2u);
+  ASSERT_TRUE(events[0].has_solution());
+  ASSERT_GT(events[0].solution().cells_size(), 0);
+  EXPECT_EQ(events[0].solution().cells(0).x(), 3);
+  EXPECT_EQ(events[0].solution().cells(0).y(), 2);
+  ASSERT_TRUE(events[1].has_summary());
+  EXPECT_EQ(events[1].summary().start_cell().x(), 3);
+  EXPECT_EQ(events[1].summary().start_cell().y(), 2);
+
+  Result scap = Jsonl(Cat({"scap", "--stage_length=4", "--limits=inf",
+                           "--values", "--starts=1,1;4,3"},
+                          Room()));
+  ASSERT_EQ(scap.exit_code, 0) << scap.err;
+  std::vector<v1::ScapResponse> scap_events =
+      ParseLines<v1::ScapResponse>(scap.out);
+  ASSERT_FALSE(scap_events.empty());
+  ASSERT_TRUE(scap_events.back().has_result());
+  const v1::ScapResult& result = scap_events.back().result();
+  ASSERT_EQ(result.plans_size(), 2);
+  ASSERT_EQ(result.state_cells_size(), result.values_size());
+  const std::pair<int, int> starts[] = {{1, 1}, {4, 3}};
+  for (int i = 0; i < 2; ++i) {
+    const v1::ScapPlan& plan = result.plans(i);
+    EXPECT_EQ(plan.start_cell().x(), starts[i].first) << i;
+    EXPECT_EQ(plan.start_cell().y(), starts[i].second) << i;
+    ASSERT_LT(plan.start_state(), result.state_cells_size());
+    EXPECT_EQ(result.state_cells(plan.start_state()).x(), starts[i].first);
+    EXPECT_EQ(result.state_cells(plan.start_state()).y(), starts[i].second);
+    ASSERT_GT(plan.cells_size(), 0);
+    EXPECT_EQ(plan.cells(0).x(), starts[i].first);
+  }
+
+  // A start cell outside the room is the server's INVALID_ARGUMENT.
+  Result outside = Jsonl(Cat({"cops", "--start_cell=9,9"}, Room({"--k=1"})));
+  EXPECT_EQ(outside.exit_code, 1);
+  EXPECT_EQ(ParseError(outside.err).code(), "INVALID_ARGUMENT");
+}
+
+// solve/scap --svg draw V_0 at the cells the server gives for the states.
+TEST_F(CliJsonlTest, HeatMapsAreDrawnFromStateCells) {
+  const std::string svg = absl::StrCat(::testing::TempDir(), "/kplan-jsonl-",
+                                       ::getpid(), "-heat.svg");
+  // The small room: every cell has a state, and V_0 is finite everywhere
+  // (the goal is reachable within the horizon), not the same everywhere.
+  Result solve = Jsonl(Cat({"solve", "--svg=" + svg}, Room()));
+  ASSERT_EQ(solve.exit_code, 0) << solve.err;
+  std::vector<v1::SolveOptimalResponse> lines =
+      ParseLines<v1::SolveOptimalResponse>(solve.out);
+  ASSERT_EQ(lines.size(), 1u);
+  const std::string figure = Slurp(svg);
+  std::remove(svg.c_str());
+  double lo = INFINITY, hi = -INFINITY;
+  for (double v : lines[0].values()) {
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  ASSERT_LT(lo, hi);
+  EXPECT_THAT(figure, HasSubstr(absl::StrFormat(
+                          "V_0 from %.3g (blue) to %.3g (red)", lo, hi)));
+  EXPECT_THAT(figure, HasSubstr("rgb(")) << "cells coloured by value";
+  EXPECT_THAT(figure, Not(HasSubstr("#bbbbbb"))) << "no cell without a value";
 }
 
 TEST_F(CliJsonlTest, LoadtestPrintsOneLoadtestReport) {
