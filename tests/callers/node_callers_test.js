@@ -99,14 +99,16 @@ function installPackage() {
   fs.mkdirSync(packDir);
   const pack = run(NPM, ['pack', '--json', '--pack-destination', packDir], { cwd: source });
   const [packed] = JSON.parse(pack.stdout);
+  const packSeconds = (Date.now() - started) / 1000;
   const project = path.join(work, 'project');
   fs.mkdirSync(project);
   fs.writeFileSync(path.join(project, 'package.json'), JSON.stringify(
       { name: 'kplan-client-install-check', version: '1.0.0', private: true }, null, 2));
   run(NPM, ['install', '--prefer-offline', '--ignore-scripts', '--no-audit', '--no-fund',
     path.join(packDir, packed.filename)], { cwd: project });
-  console.log(`packed ${packed.filename} (${packed.files.length} files) and installed it ` +
-      `into ${project} in ${((Date.now() - started) / 1000).toFixed(1)} s`);
+  console.log(`packed ${packed.filename} (${packed.files.length} files) in ` +
+      `${packSeconds.toFixed(1)} s and installed it into ${project} in ` +
+      `${((Date.now() - started) / 1000 - packSeconds).toFixed(1)} s`);
   return { work, project, packageDir: path.join(project, 'node_modules', 'kplan-client'), packed };
 }
 
@@ -499,8 +501,10 @@ test('the package is the installed tarball, with its protos and declarations', a
 // compile, and wrong.ts, whose every line but the first and last is wrong in
 // a way only real declarations catch. One tsc run for both (it emits
 // budget.js despite wrong.ts's errors), with the compiler of client/node's
-// devDependencies and Node's types from there, checking the libraries'
-// declarations too (no --skipLibCheck).
+// devDependencies and Node's types from there. --skipLibCheck (checking
+// @types/node and grpc-js's declarations triples the time): a broken
+// declaration of the package would turn its types into `any`, and wrong.ts
+// would then compile.
 const TS_WRONG = [
   "import { copsRequest, eval1Room, connect, v1 } from 'kplan-client';",
   "copsRequest(eval1Room(10, 4), 'ctm-b4-d12', { mode: 'fast' });",
@@ -546,8 +550,8 @@ function compileTypeScript() {
   fs.writeFileSync(path.join(dir, 'budget.ts'), TS_BUDGET);
   fs.writeFileSync(path.join(dir, 'wrong.ts'), `${TS_WRONG.join('\n')}\n`);
   const compiler = path.join(args.client, 'node_modules', 'typescript', 'bin', 'tsc');
-  const run = spawnSync(process.execPath, [compiler, '--strict', '--target', 'es2022',
-    '--module', 'commonjs', '--moduleResolution', 'node', '--types', 'node',
+  const run = spawnSync(process.execPath, [compiler, '--strict', '--skipLibCheck',
+    '--target', 'es2022', '--module', 'commonjs', '--moduleResolution', 'node', '--types', 'node',
     '--typeRoots', path.join(args.client, 'node_modules', '@types'), '--outDir', 'out',
     'budget.ts', 'wrong.ts'], { cwd: dir, encoding: 'utf8', timeout: 120000 });
   if (run.error) throw run.error;
@@ -670,8 +674,9 @@ async function main() {
         continue;
       }
       try {
+        const began = Date.now();
         await fn({ client, table, server, pki });
-        console.log(`ok ${i + 1} - ${name}`);
+        console.log(`ok ${i + 1} - ${name} (${((Date.now() - began) / 1000).toFixed(1)} s)`);
       } catch (e) {
         failed++;
         console.log(`not ok ${i + 1} - ${name}\n${e.stack}`);
