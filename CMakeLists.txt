@@ -66,9 +66,26 @@ if(KPLAN_BUILD_SERVICE)
   find_package(gRPC CONFIG REQUIRED)
 endif()
 
-# Source-tree locations the tests and tools use as defaults.
+# Source-tree locations the tests and tools use as defaults. KPLAN_CTM_DIR
+# is the checkout's own tables (tests pass it explicitly); no binary has it
+# compiled in.
 set(KPLAN_SOURCE_DIR ${CMAKE_SOURCE_DIR})
 set(KPLAN_SHARED_DIR ${CMAKE_SOURCE_DIR}/../shared)
+set(KPLAN_CTM_DIR ${PROJECT_SOURCE_DIR}/data/ctm)
+
+# `cmake --install BUILD --prefix DIR` puts kplan-server, kplan and kplan-ctm
+# in DIR/bin and the shipped tables in DIR/share/kplan/ctm (GNUInstallDirs).
+# Component "runtime": the server, the CLI and the tables (what the image
+# holds); "tools": kplan-ctm.
+include(GNUInstallDirs)
+set(KPLAN_INSTALL_CTM_DIR ${CMAKE_INSTALL_DATADIR}/kplan/ctm)
+# kplan-server finds its default tables relative to its own folder
+# (server/table_dirs.h): the installed ones, then, in a build tree, the
+# checkout's. Both are relative paths: the trees can be moved.
+file(RELATIVE_PATH KPLAN_INSTALLED_CTM_RELDIR ${CMAKE_INSTALL_FULL_BINDIR}
+     ${CMAKE_INSTALL_FULL_DATADIR}/kplan/ctm)
+set(KPLAN_CHECKOUT_CTM_RELDIR
+    "$<PATH:RELATIVE_PATH,${KPLAN_CTM_DIR},$<TARGET_FILE_DIR:kplan-server>>")
 
 add_subdirectory(core)
 if(KPLAN_BUILD_SERVICE)
@@ -77,6 +94,18 @@ if(KPLAN_BUILD_SERVICE)
   add_subdirectory(client)
 endif()
 add_subdirectory(tools)
+
+if(KPLAN_BUILD_SERVICE)
+  install(TARGETS kplan-server kplan
+          RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
+endif()
+if(TARGET kplan-ctm)
+  install(TARGETS kplan-ctm
+          RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT tools)
+endif()
+install(DIRECTORY data/ctm/ DESTINATION ${KPLAN_INSTALL_CTM_DIR}
+        COMPONENT runtime
+        FILES_MATCHING PATTERN "*.kctm" PATTERN "*.tsv" PATTERN "README.md")
 
 if(KPLAN_BUILD_TESTS)
   find_package(GTest CONFIG REQUIRED)

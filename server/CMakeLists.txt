@@ -18,10 +18,19 @@ target_link_libraries(kplan_service PUBLIC kplan_core kplan_proto spdlog::spdlog
   prometheus-cpp::pull)
 target_compile_definitions(kplan_service PRIVATE KPLAN_VERSION="${PROJECT_VERSION}")
 
-set(KPLAN_CTM_DIR "${PROJECT_SOURCE_DIR}/data/ctm" CACHE PATH
-    "Default directory of CTM tables for kplan-server")
+# Where kplan-server finds its tables without --ctm_dir (server/table_dirs.h):
+# paths relative to the folder of its executable, never absolute ones, so
+# that an installed or a build tree can be moved. First the installed tables
+# (bin/ -> share/kplan/ctm), then the checkout's data/ctm seen from the
+# binary's folder in this build tree.
+add_library(kplan_table_dirs STATIC table_dirs.cc)
+target_link_libraries(kplan_table_dirs PUBLIC kplan_core absl::status
+  absl::statusor absl::strings)
+
 add_executable(kplan-server main.cc)
-target_link_libraries(kplan-server PRIVATE kplan_service
+target_link_libraries(kplan-server PRIVATE kplan_service kplan_table_dirs
   gRPC::grpc++_reflection absl::flags absl::flags_parse absl::flags_usage)
 target_compile_definitions(kplan-server PRIVATE
-  KPLAN_CTM_DIR="${KPLAN_CTM_DIR}" KPLAN_VERSION="${PROJECT_VERSION}")
+  KPLAN_INSTALLED_CTM_RELDIR="${KPLAN_INSTALLED_CTM_RELDIR}"
+  KPLAN_CHECKOUT_CTM_RELDIR="${KPLAN_CHECKOUT_CTM_RELDIR}"
+  KPLAN_VERSION="${PROJECT_VERSION}")

@@ -20,9 +20,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -36,6 +38,7 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "absl/strings/string_view.h"
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
 #include "core/complexity/ctm_table_set.h"
@@ -46,15 +49,41 @@
 #include "server/metrics.h"
 #include "server/planner_service.h"
 #include "server/server_limits.h"
+#include "server/table_dirs.h"
 #include "spdlog/sinks/stdout_color_sinks.h"
 #include "spdlog/spdlog.h"
 
+namespace {
+
+// --ctm_dir: a folder ("" for none), or unset (then kplan-server looks for
+// its tables next to its executable, see server/table_dirs.h).
+struct CtmDirFlag {
+  std::optional<std::string> dir;
+};
+bool AbslParseFlag(absl::string_view text, CtmDirFlag* flag, std::string*) {
+  flag->dir = std::string(text);
+  return true;
+}
+std::string AbslUnparseFlag(const CtmDirFlag& flag) {
+  return flag.dir.value_or("");
+}
+
+}  // namespace
+
 ABSL_FLAG(std::string, host, "0.0.0.0", "Address to listen on");
 ABSL_FLAG(int, port, 50051, "Port to listen on (0: pick a free port)");
-ABSL_FLAG(std::string, ctm_dir, KPLAN_CTM_DIR,
-          "Directory of CTM tables (*.kctm, *.tsv) to load; empty for none");
+ABSL_FLAG(CtmDirFlag, ctm_dir, CtmDirFlag(),
+          "Folder of CTM tables (*.kctm, *.tsv) to load; --ctm_dir= for "
+          "none. Unset: the first folder holding a table of "
+          "<bin>/" KPLAN_INSTALLED_CTM_RELDIR
+          " (an installed tree) and <bin>/" KPLAN_CHECKOUT_CTM_RELDIR
+          " (the checkout's data/ctm, for a binary in its build tree), "
+          "where <bin> is the folder of this executable");
 ABSL_FLAG(std::vector<std::string>, ctm_tables, {},
           "Extra CTM table files to load (comma-separated)");
+ABSL_FLAG(bool, allow_no_tables, false,
+          "Start even when no CTM table is found (BDM requests then fail); "
+          "without it the server refuses to start");
 ABSL_FLAG(int, max_batch_sequences, 10000,
           "Most sequences in one EstimateComplexity request");
 ABSL_FLAG(int, max_sequence_length, 100000, "Longest sequence, in symbols");
@@ -116,11 +145,40 @@ ABSL_FLAG(std::string, log_level, "info",
 
 namespace {
 
-absl::Status LoadTables(kplan::CtmTableSet& tables) {
-  const std::string dir = absl::GetFlag(FLAGS_ctm_dir);
+// Loads --ctm_dir (unset: the first default folder that holds a table) and
+// --ctm_tables. Sets `where` to what the folder search found or why it
+// found nothing, for the messages when no table is loaded.
+absl::Status LoadTables(kplan::CtmTableSet& tables, std::string& where) {
+  std::string dir;
+  if (const std::optional<std::string> flag = absl::GetFlag(FLAGS_ctm_dir).dir;
+      flag.has_value()) {
+    dir = *flag;
+    where = dir.empty() ? "--ctm_dir is empty"
+                        : absl::StrCat("--ctm_dir=", dir,
+                                       " holds no *.kctm or *.tsv file");
+  } else if (absl::StatusOr<std::filesystem::path> exe =
+                 kplan::server::ExecutablePath();
+             !exe.ok()) {
+    where = std::string(exe.status().message());
+  } else {
+    const kplan::server::TableDirLayout layout = {
+        .installed = KPLAN_INSTALLED_CTM_RELDIR,
+        .checkout = KPLAN_CHECKOUT_CTM_RELDIR};
+    absl::StatusOr<std::filesystem::path> found = kplan::server::FirstTableDir(
+        kplan::server::TableDirCandidates(*exe, layout));
+    if (found.ok()) {
+      dir = found->string();
+      where = absl::StrCat(dir, " holds no table");
+      spdlog::info("CTM tables from {} (found next to {})", dir, exe->string());
+    } else {
+      where = absl::StrCat("no --ctm_dir given and no default folder found: ",
+                           found.status().message());
+    }
+  }
   if (!dir.empty()) {
     if (absl::Status s = tables.AddDirectory(dir); !s.ok()) {
       if (!absl::IsNotFound(s)) return s;
+      where = absl::StrCat("--ctm_dir=", dir, ": ", s.message());
       spdlog::warn("CTM directory {} not found; no tables from it", dir);
     }
   }
@@ -331,8 +389,16 @@ int Run(Watchdog& watchdog) {
   const bool mutual_tls = !absl::GetFlag(FLAGS_tls_client_ca_file).empty();
   kplan::CtmTableSet tables;
   const absl::Time load_start = absl::Now();
-  if (absl::Status s = LoadTables(tables); !s.ok()) {
+  std::string where;
+  if (absl::Status s = LoadTables(tables, where); !s.ok()) {
     spdlog::critical("loading CTM tables failed: {}", s.ToString());
+    return 1;
+  }
+  if (tables.empty() && !absl::GetFlag(FLAGS_allow_no_tables)) {
+    spdlog::critical(
+        "no CTM tables ({}); pass --ctm_dir=DIR or --ctm_tables=FILE,..., or "
+        "--allow_no_tables to serve without tables",
+        where);
     return 1;
   }
   for (const auto& t : tables.List()) {
@@ -342,8 +408,8 @@ int Run(Watchdog& watchdog) {
   }
   if (tables.empty()) {
     spdlog::warn(
-        "no CTM tables loaded: BDM requests will fail; pass "
-        "--ctm_dir or --ctm_tables");
+        "no CTM tables loaded ({}): BDM requests will fail (--allow_no_tables)",
+        where);
   }
   spdlog::info("loaded {} tables in {:.1f} ms", tables.size(),
                absl::ToDoubleMilliseconds(absl::Now() - load_start));
@@ -469,7 +535,7 @@ int Run(Watchdog& watchdog) {
 int main(int argc, char** argv) {
   absl::SetProgramUsageMessage(
       "Serves kplan.v1.Planner.\n  kplan-server [--port=50051] "
-      "[--ctm_dir=DIR] [--ctm_tables=FILE,...]");
+      "[--ctm_dir=DIR] [--ctm_tables=FILE,...] [--allow_no_tables]");
   absl::ParseCommandLine(argc, argv);
   // Logs go to stderr; stdout carries only the "listening on" line.
   spdlog::set_default_logger(spdlog::stderr_color_mt("kplan"));

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -116,6 +117,41 @@ TEST(ServerLifecycleTest, BadTableFileFailsStartupWithTheReason) {
               ::testing::HasSubstr("not normalized"));
 }
 
+// Without tables the server would start and fail every BDM request; it
+// refuses to start unless --allow_no_tables says tables are optional.
+TEST(ServerLifecycleTest, NoTablesFailsStartupNamingTheFolder) {
+  const std::string empty =
+      absl::StrCat(::testing::TempDir(), "/kplan-empty-", ::getpid());
+  std::filesystem::create_directories(empty);
+  auto [code, out] =
+      RunServerToExit(absl::StrCat("--port=0 --ctm_dir=", empty));
+  EXPECT_EQ(code, 1) << out;
+  EXPECT_THAT(out, HasSubstr(absl::StrCat("no CTM tables (--ctm_dir=", empty,
+                                          " holds no *.kctm or *.tsv file)")));
+  EXPECT_THAT(out, HasSubstr("--allow_no_tables"));
+  auto [missing_code, missing_out] =
+      RunServerToExit(absl::StrCat("--port=0 --ctm_dir=", empty, "/missing"));
+  EXPECT_EQ(missing_code, 1) << missing_out;
+  EXPECT_THAT(missing_out,
+              HasSubstr(absl::StrCat("--ctm_dir=", empty, "/missing: ")));
+
+  auto started = testing::ServerProcess::Start(
+      KPLAN_SERVER_BINARY, {"--ctm_dir=" + empty, "--allow_no_tables"});
+  ASSERT_TRUE(started.ok()) << started.status();
+  {
+    grpc::ClientContext context;
+    v1::ListTablesResponse tables;
+    auto stub = v1::Planner::NewStub(grpc::CreateChannel(
+        (*started)->address(), grpc::InsecureChannelCredentials()));
+    ASSERT_TRUE(
+        stub->ListTables(&context, v1::ListTablesRequest(), &tables).ok());
+    EXPECT_EQ(tables.tables_size(), 0);
+  }
+  EXPECT_EQ((*started)->Stop(SIGTERM), 0) << (*started)->Log();
+  EXPECT_THAT((*started)->Log(), HasSubstr("no CTM tables loaded"));
+  std::filesystem::remove_all(empty);
+}
+
 TEST(ServerLifecycleTest, BadDrainSecondsFailsStartup) {
   for (const std::string value : {"-1", "3601", "inf", "nan"}) {
     auto [code, out] =
@@ -131,7 +167,8 @@ TEST(ServerLifecycleTest, APortInUseIsAnError) {
   testing::TestServer first;
   ASSERT_TRUE(first.ok());
   const int port = first.process().port();
-  auto [code, out] = RunServerToExit(absl::StrCat("--ctm_dir= --port=", port));
+  auto [code, out] = RunServerToExit(
+      absl::StrCat("--ctm_dir= --allow_no_tables --port=", port));
   EXPECT_EQ(code, 1) << out;
   EXPECT_THAT(out, HasSubstr(absl::StrCat("port ", port,
                                           " is in use (pass --reuse_port")));
@@ -147,7 +184,8 @@ TEST(ServerLifecycleTest, ReusePortLetsTwoServersShareAPort) {
   ASSERT_TRUE(first.ok());
   const std::string port = absl::StrCat("--port=", first.process().port());
   auto second = testing::ServerProcess::Start(
-      KPLAN_SERVER_BINARY, {port, "--reuse_port", "--ctm_dir="});
+      KPLAN_SERVER_BINARY,
+      {port, "--reuse_port", "--ctm_dir=", "--allow_no_tables"});
   ASSERT_TRUE(second.ok()) << second.status();
   EXPECT_EQ((*second)->port(), first.process().port());
   EXPECT_EQ((*second)->Stop(SIGTERM), 0) << (*second)->Log();

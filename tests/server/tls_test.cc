@@ -105,7 +105,7 @@ class Pki {
 
   // Server flags for TLS, and for mutual TLS with this CA.
   std::vector<std::string> TlsFlags() const {
-    return {"--ctm_dir=", "--drain_seconds=1",
+    return {"--ctm_dir=", "--allow_no_tables", "--drain_seconds=1",
             "--tls_cert_file=" + Path("server.crt"),
             "--tls_key_file=" + Path("server.key")};
   }
@@ -331,6 +331,7 @@ TEST_F(TlsTest, BadTlsFlagsFailStartupWithTheReason) {
     SCOPED_TRACE(c.message);
     std::vector<std::string> flags = c.flags;
     flags.push_back("--ctm_dir=");
+    flags.push_back("--allow_no_tables");
     auto started = testing::ServerProcess::Start(KPLAN_SERVER_BINARY, flags);
     ASSERT_FALSE(started.ok());
     EXPECT_THAT(std::string(started.status().message()), HasSubstr(c.message));
