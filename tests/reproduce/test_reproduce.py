@@ -238,6 +238,68 @@ class ClaimsTest(unittest.TestCase):
                          C.NOT_CHECKED)
 
 
+class Evaluation2HelpersTest(unittest.TestCase):
+    """What the Evaluation 2 claims are computed from (their runs need the
+    60 x 60 room, too large for a fixture; the full run checks them)."""
+
+    def plan(self, cells, names=()):
+        return M.ScapPlan({"feasible": True, "cells": [
+            {"x": x, "y": y} for x, y in cells], "actions": [],
+            "start_cell": {"x": cells[0][0], "y": cells[0][1]}}, names)
+
+    def test_plan_stats(self):
+        goal = (3, 1)
+        # Right, pushed against a wall twice (3, 3 -> no move is a wait
+        # only before arriving), on to the goal, away and back, stay.
+        p = A.PlanStats(self.plan([(1, 1), (2, 1), (2, 1), (2, 1), (3, 1),
+                                   (3, 2), (3, 1), (3, 1), (3, 1)]), goal)
+        self.assertEqual(p.start, (1, 1))
+        self.assertEqual(p.dist, 2)
+        self.assertEqual(p.arrive, 4)
+        self.assertEqual(p.waits, 2)
+        self.assertEqual(p.visits, 4)
+        self.assertEqual(p.longest, 3)
+        self.assertEqual(p.tail, 3)
+        self.assertEqual(p.miny, 1)
+        never = A.PlanStats(self.plan([(1, 1), (1, 2)]), goal)
+        self.assertIsNone(never.arrive)
+        self.assertEqual((never.visits, never.tail), (0, 0))
+
+    def test_vstats_by_cell(self):
+        flat = {(x, y): 1.0 for x in range(1, 4) for y in range(1, 4)}
+        V = dict(flat)
+        V[(3, 3)] = 4.0   # jumps to (2, 3) and (3, 2)
+        V[(1, 1)] = 0.0   # below the unconstrained value, no jump (1 < 2)
+        s = A.vstats(V, flat, goal=(3, 3), near_radius=0)
+        self.assertEqual(s["jumps"], 2)
+        self.assertEqual(s["near"], 0)   # both pairs start at (2,3),(3,2)
+        self.assertEqual(s["below"], 1)
+        self.assertEqual(s["zero"], 1)
+        self.assertEqual((s["cells"], s["nearcells"]), (9, 1))
+        self.assertAlmostEqual(s["gap"], (1 - 3) / 9)
+        self.assertEqual(A.vstats(flat, flat, (3, 3))["jumps"], 0)
+
+    def test_limits_from_levels(self):
+        levels = [(25.716, 5), (27.1, 40), (30.0401, 945), (31.0, 5000),
+                  (34.6001, 99765), (40.0, 10 ** 6)]
+        lims = A.choose_limits(levels, 5)
+        self.assertEqual([l["limit"] for l in lims],
+                         ["25.72", "30.05", "34.61", "inf"])
+        self.assertEqual([l["predicted"] for l in lims],
+                         [5, 945, 99765, 5 ** 12])
+        # The fewest decimals that admit the level and not the next.
+        self.assertEqual(A.pick_limit([(1.0, 1), (1.001, 2)], 0), "1.00")
+        self.assertEqual(A.pick_limit([(1.0004, 1), (1.0009, 2)], 0),
+                         "1.0004")
+
+    def test_classes(self):
+        classes = A.normalized_classes(3, length=3)
+        self.assertEqual(classes, ["000", "001", "010", "011", "012"])
+        levels = A.class_levels(classes, [1, 2, 2, 2, 3], 3)
+        # 3 constant strings, 3 * 6 with two symbols, 6 with three.
+        self.assertEqual(levels, [(1, 3), (2, 21), (3, 27)])
+
+
 class RenderTest(unittest.TestCase):
     def render(self, data):
         d = tempfile.mkdtemp(prefix="reproduce-test-")

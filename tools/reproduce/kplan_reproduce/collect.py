@@ -147,15 +147,19 @@ class Collector:
         if not self.server:
             raise RuntimeError("kplan-server did not start; see " +
                                self.server_log)
-        if not version:
-            try:
-                for line in open(self.server_log):
-                    m = re.search(r"(kplan-server \S+) listening", line)
-                    if m:
-                        version = m.group(1)
-            except OSError:
-                pass
         self.data["server"] = dict(command=" ".join(shown), version=version)
+
+    def server_version(self):
+        """"kplan-server X.Y.Z" from the server's log (read once it has
+        stopped, so the line is surely there)."""
+        try:
+            for line in open(self.server_log):
+                m = re.search(r"(kplan-server \S+) listening", line)
+                if m:
+                    return m.group(1)
+        except OSError:
+            pass
+        return ""
 
     def stop_server(self):
         if self.server_proc and self.server_proc.poll() is None:
@@ -377,6 +381,8 @@ class Collector:
                     name, time.monotonic() - t0), file=self.log)
         finally:
             self.stop_server()
+        if "server" in self.data and not self.data["server"]["version"]:
+            self.data["server"]["version"] = self.server_version()
         self.data["runs"] = self.runs
         self.data["failures"] = self.failures
         self.data["wall_seconds"] = time.monotonic() - t_start
