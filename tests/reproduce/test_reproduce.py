@@ -379,7 +379,6 @@ class ReportTest(unittest.TestCase):
     """report.py --render-only: the exit status follows the claims."""
 
     def run_report(self, data, *extra):
-        sys.path.insert(0, os.path.join(REPO, "tools", "reproduce"))
         import report
         d = tempfile.mkdtemp(prefix="reproduce-test-")
         self.addCleanup(lambda: __import__("shutil").rmtree(d, True))
@@ -393,6 +392,23 @@ class ReportTest(unittest.TestCase):
                              list(extra))
         self.assertTrue(os.path.exists(out))
         return rc, err.getvalue()
+
+    def test_a_quick_report_never_goes_to_docs(self):
+        import report
+        docs = os.path.join(REPO, "docs", "reproduction.md")
+        before = os.stat(docs).st_mtime_ns if os.path.exists(docs) else None
+        d = tempfile.mkdtemp(prefix="reproduce-test-")
+        self.addCleanup(lambda: __import__("shutil").rmtree(d, True))
+        path = os.path.join(d, "results.json")
+        collect.write_results(fixture(), path)  # a quick run's results
+        with contextlib.redirect_stderr(io.StringIO()):
+            rc = report.main(["--render-only", path])
+        self.assertEqual(rc, 0)
+        self.assertTrue(os.path.exists(os.path.join(d, "reproduction.md")))
+        self.assertTrue(os.path.exists(os.path.join(
+            d, "reproduction", "eval1-b5-paper-n10.svg")))
+        after = os.stat(docs).st_mtime_ns if os.path.exists(docs) else None
+        self.assertEqual(before, after)
 
     def test_passing_claims_exit_zero(self):
         rc, err = self.run_report(fixture(), "--strict")
