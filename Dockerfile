@@ -12,11 +12,12 @@ WORKDIR /src
 COPY tools/install-deps.sh tools/install-deps.sh
 RUN ./tools/install-deps.sh build-only && rm -rf /var/lib/apt/lists/*
 COPY . .
+# The install step's "runtime" component (kplan-server, kplan and the
+# shipped tables), staged in /stage: bin/ and share/kplan/ctm/.
 RUN cmake -S . -B /build -DCMAKE_BUILD_TYPE=Release \
       -DKPLAN_BUILD_TESTS=OFF -DKPLAN_BUILD_BENCH=OFF \
-      -DKPLAN_CTM_DIR=/usr/share/kplan/ctm \
  && cmake --build /build -j "$(nproc)" --target kplan-server kplan \
- && strip /build/bin/kplan-server /build/bin/kplan
+ && cmake --install /build --prefix /stage --component runtime --strip
 
 FROM debian:bookworm-slim
 RUN apt-get update \
@@ -25,12 +26,13 @@ RUN apt-get update \
       libfmt9 libprometheus-cpp-core1.0 libprometheus-cpp-pull1.0 \
  && rm -rf /var/lib/apt/lists/* \
  && useradd --system --uid 10001 --no-create-home --shell /usr/sbin/nologin kplan
-COPY --from=builder /build/bin/kplan-server /build/bin/kplan /usr/local/bin/
-COPY data/ctm/ /usr/share/kplan/ctm/
+# /usr/local/bin/kplan-server finds its tables in /usr/local/share/kplan/ctm
+# (next to its own folder), so no --ctm_dir is needed.
+COPY --from=builder /stage/ /usr/local/
 USER 10001
 ENV FLAGS_host=0.0.0.0 FLAGS_port=50051 FLAGS_metrics_port=9464
 # gRPC, and Prometheus metrics (GET /metrics).
 EXPOSE 50051 9464
 HEALTHCHECK --interval=10s --timeout=5s --start-period=15s --retries=3 \
   CMD kplan health --server=127.0.0.1:${FLAGS_port} --timeout_ms=3000 || exit 1
-ENTRYPOINT ["kplan-server", "--tryfromenv=host,port,metrics_port,ctm_dir,ctm_tables,max_batch_sequences,max_sequence_length,max_message_bytes,max_automaton_size,max_results,max_nodes,max_memory_bytes,max_server_memory_bytes,max_response_bytes,max_concurrent_searches,dp_cache_bytes,complexity_cache_bytes,arena_pool_bytes,arena_pool_release_seconds,mmap_threshold_bytes,drain_seconds,reuse_port,tls_cert_file,tls_key_file,tls_client_ca_file,log_level"]
+ENTRYPOINT ["kplan-server", "--tryfromenv=host,port,metrics_port,ctm_dir,ctm_tables,allow_no_tables,max_batch_sequences,max_sequence_length,max_message_bytes,max_automaton_size,max_results,max_nodes,max_memory_bytes,max_server_memory_bytes,max_response_bytes,max_concurrent_searches,dp_cache_bytes,complexity_cache_bytes,arena_pool_bytes,arena_pool_release_seconds,mmap_threshold_bytes,drain_seconds,reuse_port,tls_cert_file,tls_key_file,tls_client_ca_file,log_level"]

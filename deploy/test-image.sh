@@ -5,7 +5,9 @@
 #      locally with debootstrap (once; they are kept in buildah's storage),
 #   2. builds the Dockerfile with buildah (chroot isolation),
 #   3. starts the image's entrypoint on a free loopback port, runs the
-#      image's HEALTHCHECK command and a complexity request against it,
+#      image's HEALTHCHECK command, checks that it serves every table of
+#      the install tree (/usr/local/share/kplan/ctm) and runs a complexity
+#      request against it,
 #   4. reports the image size.
 # Needs root (debootstrap, buildah). Work files go to $KPLAN_IMAGE_WORK.
 # The image is built in Docker format: OCI images drop HEALTHCHECK.
@@ -90,6 +92,15 @@ in_image() { buildah run --isolation chroot --env FLAGS_port="$port" "$ctr" -- "
 echo "test-image: HEALTHCHECK: $healthcheck"
 in_image sh -c "$healthcheck"
 in_image kplan tables --server=127.0.0.1:"$port"
+# The server found the install tree's tables next to its folder, with no
+# --ctm_dir: it serves every table file of /usr/local/share/kplan/ctm.
+served=$(in_image kplan tables --server=127.0.0.1:"$port" | awk 'NR > 1' | wc -l)
+shipped=$(in_image sh -c 'ls /usr/local/share/kplan/ctm | grep -c -e "\.kctm$" -e "\.tsv$"')
+if [ "$served" -eq 0 ] || [ "$served" != "$shipped" ]; then
+  echo "test-image: serves $served tables, /usr/local/share/kplan/ctm holds $shipped"
+  cat "$work/server.log"
+  exit 1
+fi
 table=$(in_image kplan tables --server=127.0.0.1:"$port" | awk 'NR > 1 && $2 == 4 {print $1; exit}')
 if [ -n "$table" ]; then
   in_image kplan complexity --server=127.0.0.1:"$port" --table="$table" 000000000111111111

@@ -13,6 +13,8 @@ data:
   # (~60 MiB) it stays below the container's 2Gi limit, so a request is
   # refused or stops on its budget before the pod is OOM-killed. (Unset, the
   # bound would be 3/4 of the cgroup limit: 1.5 GiB, room for 3 searches.)
+  # The tables are the image's /usr/local/share/kplan/ctm, which the server
+  # finds next to its binary: no FLAGS_ctm_dir.
   FLAGS_max_server_memory_bytes: "1932735283"
   FLAGS_max_memory_bytes: "268435456"
   FLAGS_dp_cache_bytes: "134217728"

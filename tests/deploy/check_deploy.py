@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Static checks of the deployment files: they parse, and the Dockerfile,
 compose, Envoy and Kubernetes agree on ports, image, user, flags and drain
-time. Usage: check_deploy.py REPO_ROOT"""
+time; the image holds the install tree, so its server finds its tables.
+Usage: check_deploy.py REPO_ROOT"""
 
 import pathlib
 import re
@@ -146,6 +147,35 @@ class DeployFilesTest(unittest.TestCase):
         hpa = self.docs[("HorizontalPodAutoscaler", "kplan")]["spec"]
         self.assertEqual(hpa["scaleTargetRef"]["name"], "kplan")
         self.assertEqual(self.docs[("Service", "kplan-headless")]["spec"]["clusterIP"], "None")
+
+    def test_image_holds_the_install_tree(self):
+        # The builder stages `cmake --install` in a prefix that the runtime
+        # stage copies whole: bin/ and share/kplan/ctm/ stay side by side,
+        # which is where kplan-server looks for its tables.
+        builder = self.docker_all[:-len(self.docker)]
+        stage = re.search(r"cmake --install /build --prefix (\S+)", builder)
+        self.assertIsNotNone(stage, "the builder does not run cmake --install")
+        copy = re.search(r"^COPY --from=builder %s/? (\S+)$"
+                         % re.escape(stage.group(1)), self.docker, re.M)
+        self.assertIsNotNone(copy, "the runtime stage does not copy the stage")
+        self.assertIn(copy.group(1).rstrip("/"), ("/usr/local", "/usr"))
+        entrypoint = re.search(r'^ENTRYPOINT \["([^"]+)"', self.docker, re.M)
+        self.assertEqual(entrypoint.group(1), "kplan-server")  # on PATH
+        # No table folder is compiled in or passed: the default finds them.
+        self.assertNotIn("KPLAN_CTM_DIR", self.docker_all)
+        self.assertNotIn("/usr/share/kplan", self.docker_all)
+        instructions = "\n".join(line for line in self.docker.splitlines()
+                                 if not line.lstrip().startswith("#"))
+        self.assertNotIn("--ctm_dir", instructions)
+        used = dict(self.flags)
+        used.update(self.compose["services"]["kplan"]["environment"])
+        self.assertNotIn("FLAGS_ctm_dir", used)
+        self.assertNotIn("FLAGS_allow_no_tables", used)
+        for path in sorted(DEPLOY.rglob("*.yaml")):
+            with self.subTest(path=str(path.relative_to(ROOT))):
+                text = path.read_text()
+                self.assertNotIn("--ctm_dir", text)
+                self.assertNotIn("--allow_no_tables", text)
 
     def test_healthcheck_uses_kplan_health(self):
         self.assertRegex(self.docker, r"HEALTHCHECK .*\n?.*kplan health")
