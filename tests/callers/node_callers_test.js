@@ -82,6 +82,15 @@ function installPackage() {
     throw new Error(`${nodeModules} is not installed: run "npm ci" in ${args.client}`);
   }
   const work = fs.mkdtempSync(path.join(os.tmpdir(), 'kplan-node-caller-'));
+  try {
+    return packAndInstall(work, nodeModules);
+  } catch (e) {
+    fs.rmSync(work, { recursive: true, force: true });
+    throw e;
+  }
+}
+
+function packAndInstall(work, nodeModules) {
   const source = path.join(work, 'checkout', 'client', 'node');
   const generated = new Set(['node_modules', 'proto', 'types', '.types-src']);
   fs.cpSync(args.client, source, {
