@@ -5,20 +5,28 @@ target_include_directories(kplan_server_scrape PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(kplan_server_scrape PUBLIC absl::status absl::statusor
   absl::strings)
 
+# The CLI's parts without a channel: command-line parsing, output (text,
+# protobuf JSON lines, errors), renderings and the load report; unit-tested
+# by tests/client.
+add_library(kplan_cli STATIC
+  command_line.cc
+  loadtest_report.cc
+  output.cc
+  render.cc)
+target_include_directories(kplan_cli PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(kplan_cli PUBLIC kplan_proto absl::status
+  absl::statusor absl::flags absl::flags_usage absl::strings absl::time)
+
 # kplan: the command-line client.
 add_executable(kplan
   main.cc
   channel.cc
-  command_line.cc
   complexity_command.cc
   health_command.cc
   loadtest_command.cc
-  loadtest_report.cc
-  output.cc
   planning_commands.cc
-  render.cc
   request_flags.cc
   tables_command.cc)
-target_link_libraries(kplan PRIVATE kplan_server_scrape kplan_core kplan_proto absl::status absl::statusor
-  absl::flags absl::flags_parse absl::flags_usage
+target_link_libraries(kplan PRIVATE kplan_cli kplan_server_scrape kplan_core
+  kplan_proto absl::status absl::statusor absl::flags absl::flags_usage
   absl::strings absl::time)
