@@ -435,6 +435,13 @@ test('cancel mid-stream', async ({ client, table, server }) => {
   }
 });
 
+test('tls: true does not talk to a plaintext server', async ({ server }) => {
+  // { tls: true } alone makes a TLS channel: the plaintext server, which
+  // answers a plaintext caller, is unreachable through it.
+  assert.ok((await serverInfo(server.address)).version);
+  await assertUnavailable(server.address, { tls: true });
+});
+
 test('the installed example prints solutions as they arrive', async ({ table, server }) => {
   const stdout = execFileSync(process.execPath,
       [path.join(installed.packageDir, 'cops_example.js'),
@@ -633,8 +640,11 @@ tlsTest('a TLS caller with the CA gets answers', async ({ pki }) => {
       assert.ok(info.version, `${address} ${JSON.stringify(tls)}: ${JSON.stringify(info)}`);
     }
     assert.match(server.logText(), /\(TLS\)/);
-    // A plaintext caller is refused.
+    // A plaintext caller is refused, and so is TLS with the system's CAs
+    // ({ tls: true } alone), which did not sign the server's certificate.
     await assertUnavailable(server.address);
+    await assertUnavailable(server.address, { tls: true });
+    assert.throws(() => kc.channelCredentials({ tls: false, caFile }), RangeError);
   });
 });
 

@@ -418,6 +418,17 @@ class PythonCallerTest(unittest.TestCase):
         self.assertEqual(stream.summary.progress.solutions, len(solutions))
         self.assertGreaterEqual(len(solutions), 1)
 
+    def test_tls_true_does_not_talk_to_a_plaintext_server(self):
+        # tls=True alone makes a TLS channel: the plaintext server, which
+        # answers a plaintext caller, is unreachable through it.
+        with kplan_client.connect(SERVER.address) as client:
+            self.assertTrue(client.server_info(timeout=10).version)
+        with kplan_client.connect(SERVER.address, tls=True) as client:
+            with self.assertRaises(grpc.RpcError) as raised:
+                client.server_info(timeout=10)
+        self.assertEqual(raised.exception.code(),
+                         grpc.StatusCode.UNAVAILABLE)
+
     def test_cops_takes_a_dict_in_the_json_mapping(self):
         request = {
             "automaton": {"grid": {"preset": "GRID_PRESET_EVAL1", "size": 10,
@@ -578,8 +589,12 @@ class PythonCallerTlsTest(unittest.TestCase):
                 info = self.server_info(address, ca_file=ca, **tls)
                 self.assertTrue(info.version, info)
         self.assertIn("(TLS)", server.log_text())
-        # A plaintext caller is refused.
+        # A plaintext caller is refused, and so is TLS with the system's CAs
+        # (tls=True alone), which did not sign the server's certificate.
         self.assert_unavailable(server.address)
+        self.assert_unavailable(server.address, tls=True)
+        with self.assertRaises(ValueError):
+            kplan_client.make_channel(server.address, tls=False, ca_file=ca)
 
     def test_mutual_tls_needs_the_client_certificate(self):
         server = self.start(self.pki.mutual_tls_flags())
