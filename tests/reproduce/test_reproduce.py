@@ -428,6 +428,13 @@ class ReportTest(unittest.TestCase):
         rc, _ = self.run_report(data)
         self.assertEqual(rc, 0)
 
+    def test_no_table_served_exits_one(self):
+        data = fixture()
+        data["settings"] = []
+        rc, err = self.run_report(data)
+        self.assertEqual(rc, 1)
+        self.assertIn("no table setting", err)
+
     def test_a_failed_run_exits_one(self):
         data = fixture()
         data["failures"] = ["eval1-b5-paper-n10: exit 1: unavailable"]

@@ -172,6 +172,10 @@ def main(argv=None):
         print("report: raw outputs kept in " + work, file=log)
     if failures:
         return 1
+    if strict and not results.settings:
+        print("report: no table setting was served (data/ctm empty?)",
+              file=log)
+        return 1
     if strict and (bad or passed == 0):
         return 1
     return 0
