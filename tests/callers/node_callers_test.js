@@ -512,6 +512,23 @@ test('the package is the installed tarball, with its protos and declarations', a
   assert.match(summary, /'stopReason': \(_kplan_v1_StopReason__Output\)/);
 });
 
+test('packing without the protos fails clearly', async () => {
+  // client/node alone: no ../../proto beside it.
+  const lonely = path.join(installed.work, 'lonely', 'node');
+  fs.cpSync(path.join(installed.work, 'checkout', 'client', 'node'), lonely, {
+    recursive: true, filter: (from) => path.basename(from) !== 'node_modules',
+  });
+  const build = spawnSync(process.execPath, [path.join(lonely, 'scripts', 'build.js')],
+      { cwd: lonely, encoding: 'utf8', timeout: 60000,
+        env: { ...process.env, KPLAN_PROTO_DIR: '' } });
+  assert.equal(build.status, 1, build.stdout + build.stderr);
+  // It names where it looked: ../../proto from the package.
+  const looked = path.join(installed.work, 'proto', 'kplan', 'v1');
+  assert.ok(build.stderr.includes(`no .proto files of the kplan.v1 API in ${looked} `),
+      build.stderr);
+  assert.ok(!fs.existsSync(path.join(lonely, 'proto')));
+});
+
 // Two TypeScript files against the installed declarations: budget.ts, the
 // README's example typed (stream COPS and tell a budget stop), which must
 // compile, and wrong.ts, whose every line but the first and last is wrong in
