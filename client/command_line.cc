@@ -1,5 +1,6 @@
 #include "client/command_line.h"
 
+#include <algorithm>
 #include <map>
 
 #include "absl/flags/commandlineflag.h"
@@ -125,6 +126,28 @@ std::string GivenText(absl::string_view name) {
   if (it != Given().end()) return it->second;
   const absl::CommandLineFlag* flag = absl::FindCommandLineFlag(name);
   return flag == nullptr ? std::string() : flag->CurrentValue();
+}
+
+std::vector<std::string> GivenFlags() {
+  std::vector<std::string> names;
+  for (const auto& [name, text] : Given()) names.push_back(name);
+  return names;
+}
+
+absl::Status CheckFlagsApply(absl::string_view subcommand,
+                             const std::vector<absl::string_view>& common,
+                             const std::vector<absl::string_view>& accepted) {
+  for (const auto& [name, text] : Given()) {
+    if (std::find(common.begin(), common.end(), name) != common.end() ||
+        std::find(accepted.begin(), accepted.end(), name) != accepted.end()) {
+      continue;
+    }
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--", name, " does not apply to kplan ", subcommand,
+        " (it would be ignored; the flags' help says which subcommands take "
+        "them)"));
+  }
+  return absl::OkStatus();
 }
 
 absl::Status FlagError(absl::string_view name, absl::string_view rule) {

@@ -29,6 +29,16 @@ namespace kplan::client {
 absl::StatusOr<std::vector<std::string>> ParseCommandLine(int argc,
                                                           char** argv);
 
+// The names of the flags given on the command line, sorted.
+std::vector<std::string> GivenFlags();
+
+// OK iff every flag given is in `common` or `accepted`; else the
+// INVALID_ARGUMENT naming the first other one, which `subcommand` would
+// ignore.
+absl::Status CheckFlagsApply(absl::string_view subcommand,
+                             const std::vector<absl::string_view>& common,
+                             const std::vector<absl::string_view>& accepted);
+
 // The text given for flag `name` on the command line (its last occurrence),
 // or, if it was not given, the flag's current value.
 std::string GivenText(absl::string_view name);

@@ -21,12 +21,14 @@
 #include "kplan/v1/planner.grpc.pb.h"
 
 ABSL_FLAG(std::string, input, "",
-          "File with one sequence per line ('-' for stdin); instead of SEQ...");
+          "complexity: file with one sequence per line ('-' for stdin); "
+          "instead of SEQ...");
 ABSL_FLAG(int, batch, 10000,
-          "Sequences per request, >= 1 (the server's --max_batch_sequences "
-          "caps it)");
+          "complexity: sequences per request, >= 1 (the server's "
+          "--max_batch_sequences caps it)");
 ABSL_FLAG(bool, blocks, false,
-          "Also print each BDM decomposition: value, then block:count:ctm");
+          "complexity: also print each BDM decomposition: value, then "
+          "block:count:ctm");
 
 namespace kplan::client {
 namespace {

@@ -5,17 +5,23 @@
 //   kplan health
 //   kplan cops --preset eval1 --grid 10 --table ctm-b5-d12 [--mode exact]
 //   kplan loadtest --streams 64 --unary_rate 1000 --duration 60s
+#include <algorithm>
 #include <cstdio>
+#include <initializer_list>
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include "absl/flags/internal/usage.h"
 #include "absl/flags/usage.h"
+#include "absl/strings/escaping.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/string_view.h"
 #include "client/channel.h"
 #include "client/command_line.h"
 #include "client/commands.h"
 #include "client/output.h"
+#include "grpc/support/log.h"
 
 namespace {
 
@@ -58,11 +64,62 @@ constexpr char kUsage[] =
     "note on stderr names the budget; 1 when the server or the RPC failed\n"
     "(the status and message go to stderr; a deadline, --timeout_ms, is\n"
     "DEADLINE_EXCEEDED) or health is not SERVING; 2 on bad usage: an unknown\n"
-    "subcommand or flag, a flag value that does not parse or is out of\n"
-    "range (the message names the flag and the value given).\n"
+    "subcommand or flag, a flag the subcommand does not take, a flag value\n"
+    "that does not parse or is out of range (the message names the flag and\n"
+    "the value given).\n"
     "\n"
     "Common flags: --server HOST:PORT (default localhost:50051), "
     "--timeout_ms N.\nRun with --helpfull for every flag.";
+
+using Flags = std::vector<absl::string_view>;
+
+Flags Join(std::initializer_list<Flags> parts) {
+  Flags out;
+  for (const Flags& p : parts) out.insert(out.end(), p.begin(), p.end());
+  return out;
+}
+
+// The flags every subcommand takes, and those of each subcommand: a flag
+// given to a subcommand that would ignore it is bad usage.
+const Flags kCommon = {"server",         "timeout_ms",    "format",
+                       "tls_ca_file",    "tls_cert_file", "tls_key_file",
+                       "tls_server_name"};
+const Flags kEstimator = {"estimator", "table",      "partition",
+                          "block",     "min_length", "shift"};
+const Flags kAutomaton = {"spec",    "preset", "grid",  "width",     "height",
+                          "actions", "goal",   "start", "obstacles", "horizon"};
+const Flags kBudget = {"max_nodes", "max_memory_bytes"};
+const Flags kStart = {"start_state", "start_cell"};
+
+Flags FlagsOf(const std::string& command) {
+  if (command == "complexity") {
+    return Join({kEstimator, {"input", "batch", "blocks"}});
+  }
+  if (command == "solve") return Join({kAutomaton, kStart, {"values", "svg"}});
+  if (command == "cops" || command == "plan") {
+    return Join({kAutomaton,
+                 kEstimator,
+                 kBudget,
+                 kStart,
+                 {"k", "progress_interval_ms", "action_names", "svg",
+                  command == "cops" ? "mode" : "beta"}});
+  }
+  if (command == "scap") {
+    return Join({kAutomaton,
+                 kEstimator,
+                 kBudget,
+                 {"stage_length", "limits", "betas", "method", "margin",
+                  "starts", "values", "action_names", "svg"}});
+  }
+  if (command == "loadtest") {
+    return Join({kAutomaton,
+                 kEstimator,
+                 kBudget,
+                 {"k", "mode", "streams", "unary_rate", "duration",
+                  "server_pid", "metrics_url"}});
+  }
+  return {};  // tables, health
+}
 
 }  // namespace
 
@@ -77,12 +134,16 @@ int main(int argc, char** argv) {
   if (absl::Status s = kplan::client::CheckFormat(); !s.ok()) {
     return kplan::client::UsageError(std::string(s.message()));
   }
+  // In jsonl stderr carries only a CliError: gRPC's own log lines (the
+  // status message has what they would say) are dropped.
+  if (kplan::client::Jsonl()) gpr_set_log_function([](gpr_log_func_args*) {});
   // --help, --helpfull, --version ...: printed on stdout, exit 0.
   if (absl::flags_internal::HandleUsageFlags(std::cout, kUsage) != -1) {
     std::cout.flush();
     return kplan::client::kExitOk;
   }
   if (positional->empty()) {
+    if (!kplan::client::Jsonl()) std::fprintf(stderr, "%s\n\n", kUsage);
     return kplan::client::UsageError(
         "no subcommand: kplan SUBCOMMAND [flags] [args]; run kplan --help");
   }
@@ -90,6 +151,19 @@ int main(int argc, char** argv) {
     return kplan::client::UsageError(std::string(s.message()));
   }
   const std::string command = (*positional)[0];
+  const std::vector<std::string> known = {"complexity", "tables",  "health",
+                                          "solve",      "cops",    "plan",
+                                          "scap",       "loadtest"};
+  if (std::find(known.begin(), known.end(), command) == known.end()) {
+    return kplan::client::UsageError(absl::StrCat("unknown subcommand \"",
+                                                  absl::CHexEscape(command),
+                                                  "\"; run kplan --help"));
+  }
+  if (absl::Status s =
+          kplan::client::CheckFlagsApply(command, kCommon, FlagsOf(command));
+      !s.ok()) {
+    return kplan::client::UsageError(std::string(s.message()));
+  }
   const std::vector<std::string> args(positional->begin() + 1,
                                       positional->end());
   if (command == "complexity") return kplan::client::RunComplexity(args);
@@ -99,7 +173,5 @@ int main(int argc, char** argv) {
   if (command == "cops") return kplan::client::RunCops(args);
   if (command == "plan") return kplan::client::RunPlan(args);
   if (command == "scap") return kplan::client::RunScap(args);
-  if (command == "loadtest") return kplan::client::RunLoadtest(args);
-  return kplan::client::UsageError("unknown subcommand \"" + command +
-                                   "\"; run kplan --help");
+  return kplan::client::RunLoadtest(args);
 }

@@ -25,9 +25,11 @@
 #include "client/request_flags.h"
 #include "kplan/v1/planner.grpc.pb.h"
 
-ABSL_FLAG(std::string, svg, "", "Also write an SVG figure to this file");
+ABSL_FLAG(std::string, svg, "",
+          "solve, cops, plan, scap: also write an SVG figure to this file");
 ABSL_FLAG(std::string, mode, "",
-          "cops: paper or exact (default: the spec's mode, else paper)");
+          "cops, loadtest: paper or exact (default: the spec's mode, else "
+          "paper)");
 ABSL_FLAG(std::optional<double>, beta, std::nullopt,
           "plan: bits of complexity worth one unit of reward, finite and >= 0 "
           "(default 0)");

@@ -13,8 +13,11 @@
 #include "client/command_line.h"
 #include "google/protobuf/util/json_util.h"
 
-ABSL_FLAG(std::string, estimator, "", "bdm or lz76 (default bdm)");
-ABSL_FLAG(std::string, table, "", "CTM table name (see kplan tables)");
+ABSL_FLAG(std::string, estimator, "",
+          "complexity, cops, plan, scap, loadtest: bdm or lz76 (default bdm)");
+ABSL_FLAG(std::string, table, "",
+          "complexity, cops, plan, scap, loadtest: CTM table name (see kplan "
+          "tables)");
 ABSL_FLAG(std::string, partition, "",
           "ignore, recursive or correlated (default recursive)");
 ABSL_FLAG(std::optional<int>, block, std::nullopt,
@@ -25,9 +28,11 @@ ABSL_FLAG(std::optional<int>, shift, std::nullopt,
           "correlated: distance between blocks, >= 1 (default 1)");
 
 ABSL_FLAG(std::string, spec, "",
-          "JSON file with the request message (protobuf JSON mapping); "
-          "flags override its fields");
-ABSL_FLAG(std::string, preset, "", "eval1, eval2-corner or eval2-center");
+          "solve, cops, plan, scap, loadtest: JSON file with the request "
+          "message (protobuf JSON mapping); flags override its fields");
+ABSL_FLAG(std::string, preset, "",
+          "Grid world (solve, cops, plan, scap, loadtest): eval1, "
+          "eval2-corner or eval2-center");
 ABSL_FLAG(std::optional<int>, grid, std::nullopt, "An N x N room, N >= 1");
 ABSL_FLAG(std::optional<int>, width, std::nullopt,
           "Room width >= 1 (instead of --grid)");
@@ -44,11 +49,13 @@ ABSL_FLAG(std::optional<int>, horizon, std::nullopt,
           "Horizon T >= 0 (actions a_0..a_T)");
 
 ABSL_FLAG(std::optional<int64_t>, k, std::nullopt,
-          "Sequences to find, >= 1 (default 30)");
+          "cops, plan, loadtest: sequences to find, >= 1 (default 30)");
 ABSL_FLAG(std::optional<int64_t>, max_nodes, std::nullopt,
-          "Node expansion budget >= 1 (default: server cap)");
+          "cops, plan, scap, loadtest: node expansion budget >= 1 (default: "
+          "server cap)");
 ABSL_FLAG(std::optional<int64_t>, max_memory_bytes, std::nullopt,
-          "Search memory budget in bytes, >= 1 (default: server cap)");
+          "cops, plan, scap, loadtest: search memory budget in bytes, >= 1 "
+          "(default: server cap)");
 
 namespace kplan::client {
 namespace {

@@ -18,6 +18,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
 #include "core/complexity/bdm.h"
 #include "gmock/gmock.h"
@@ -133,11 +134,16 @@ class CliJsonlTest : public ::testing::Test {
                 {"--server=" + server_->process().address(), "--format=jsonl"});
     return RunCli(args);
   }
-  // The paper's small room, four moves, the alphabet-4 table.
-  static std::vector<std::string> Room(std::vector<std::string> more = {}) {
+  // The paper's small room with four moves, and for searches the
+  // alphabet-4 table.
+  static std::vector<std::string> Grid(std::vector<std::string> more = {}) {
     std::vector<std::string> args = {"--preset=eval1", "--grid=4",
-                                     "--actions=4", "--table=syn-b4",
-                                     "--block=8"};
+                                     "--actions=4"};
+    args.insert(args.end(), more.begin(), more.end());
+    return args;
+  }
+  static std::vector<std::string> Room(std::vector<std::string> more = {}) {
+    std::vector<std::string> args = Grid({"--table=syn-b4", "--block=8"});
     args.insert(args.end(), more.begin(), more.end());
     return args;
   }
@@ -210,7 +216,7 @@ TEST_F(CliJsonlTest, HealthPrintsTheHealthCheckResponse) {
 }
 
 TEST_F(CliJsonlTest, SolvePrintsOneSolveOptimalResponse) {
-  Result r = Jsonl(Cat({"solve"}, Room()));
+  Result r = Jsonl(Cat({"solve"}, Grid()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::vector<v1::SolveOptimalResponse> lines =
       ParseLines<v1::SolveOptimalResponse>(r.out);
@@ -222,7 +228,7 @@ TEST_F(CliJsonlTest, SolvePrintsOneSolveOptimalResponse) {
   EXPECT_THAT(r.out, HasSubstr("\"values\":[]"));
   EXPECT_TRUE(lines[0].has_grid());
 
-  Result values = Jsonl(Cat({"solve", "--values"}, Room()));
+  Result values = Jsonl(Cat({"solve", "--values"}, Grid()));
   ASSERT_EQ(values.exit_code, 0) << values.err;
   std::vector<v1::SolveOptimalResponse> with =
       ParseLines<v1::SolveOptimalResponse>(values.out);
@@ -472,7 +478,7 @@ TEST_F(CliJsonlTest, HeatMapsAreDrawnFromStateCells) {
                                        ::getpid(), "-heat.svg");
   // The small room: every cell has a state, and V_0 is finite everywhere
   // (the goal is reachable within the horizon), not the same everywhere.
-  Result solve = Jsonl(Cat({"solve", "--svg=" + svg}, Room()));
+  Result solve = Jsonl(Cat({"solve", "--svg=" + svg}, Grid()));
   ASSERT_EQ(solve.exit_code, 0) << solve.err;
   std::vector<v1::SolveOptimalResponse> lines =
       ParseLines<v1::SolveOptimalResponse>(solve.out);
@@ -529,14 +535,17 @@ TEST_F(CliJsonlTest, ServerErrorIsOneCliErrorLineAndExitOne) {
 }
 
 TEST_F(CliJsonlTest, UsageErrorIsOneCliErrorLineAndExitTwo) {
-  for (const std::vector<std::string>& args :
-       std::vector<std::vector<std::string>>{Cat({"cops"}, Room({"--k=0"})),
-                                             Cat({"cops"}, Room({"--k=abc"})),
-                                             Cat({"cops", "--nosuch"}, Room()),
-                                             {"frobnicate"},
-                                             {"complexity"}}) {
+  const std::vector<std::vector<std::string>> cases = {
+      Cat({"cops"}, Room({"--k=0"})),
+      Cat({"cops"}, Room({"--k=abc"})),
+      Cat({"cops", "--nosuch"}, Room()),
+      Cat({"solve"}, Room()),  // solve takes no estimator flags
+      {"tables", "--k=3"},
+      {"frobnicate"},
+      {"complexity"}};
+  for (const std::vector<std::string>& args : cases) {
     Result r = Jsonl(args);
-    EXPECT_EQ(r.exit_code, 2) << args[1] << "\n" << r.err;
+    EXPECT_EQ(r.exit_code, 2) << absl::StrJoin(args, " ") << "\n" << r.err;
     EXPECT_EQ(r.out, "");
     const v1::CliError error = ParseError(r.err);
     EXPECT_EQ(error.code(), "INVALID_ARGUMENT");

@@ -342,7 +342,15 @@ TEST(CliFlagsTest, RejectedValuesExitTwoAndEchoTheValue) {
       {"loadtest --duration=0s", "--duration must be finite and > 0, got 0s"},
       {"loadtest --duration=soon", "--duration must be a duration"},
       {"loadtest --server_pid=0", "--server_pid must be >= 1, got 0"},
-      {"frobnicate", "unknown subcommand \"frobnicate\""},
+      {"tables --k=5", "--k does not apply to kplan tables"},
+      {"health --svg=x.svg", "--svg does not apply to kplan health"},
+      {"solve --preset=eval1 --table=t",
+       "--table does not apply to kplan solve"},
+      {"complexity --values 01", "--values does not apply to kplan complexity"},
+      {"scap --k=3" + room, "--k does not apply to kplan scap"},
+      {"cops --beta=1" + room, "--beta does not apply to kplan cops"},
+      {"plan --mode=exact" + room, "--mode does not apply to kplan plan"},
+      {"frobnicate --k=0", "unknown subcommand \"frobnicate\""},
       {"", "no subcommand"},
   };
   for (const Case& c : cases) {
