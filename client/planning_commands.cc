@@ -258,6 +258,18 @@ absl::StatusOr<std::vector<double>> ParseList(const std::string& text,
   return out;
 }
 
+// One line per state: the state, V_0 and, in a grid world, its cell.
+void PrintValues(const google::protobuf::RepeatedField<double>& values,
+                 const google::protobuf::RepeatedPtrField<v1::Cell>& cells) {
+  for (int s = 0; s < values.size(); ++s) {
+    std::string cell;
+    if (s < cells.size()) {
+      cell = absl::StrFormat("\t%d,%d", cells[s].x(), cells[s].y());
+    }
+    std::printf("%d\t%.17g%s\n", s, values[s], cell.c_str());
+  }
+}
+
 }  // namespace
 
 int RunSolve(const std::vector<std::string>& args) {
@@ -297,15 +309,7 @@ int RunSolve(const std::vector<std::string>& args) {
           static_cast<unsigned long long>(response.optimal_sequences()));
     }
     if (absl::GetFlag(FLAGS_values)) {
-      // state, value; and the cell in a grid world.
-      for (int s = 0; s < response.values_size(); ++s) {
-        std::string cell;
-        if (s < response.state_cells_size()) {
-          cell = absl::StrFormat("\t%d,%d", response.state_cells(s).x(),
-                                 response.state_cells(s).y());
-        }
-        std::printf("%d\t%.17g%s\n", s, response.values(s), cell.c_str());
-      }
+      PrintValues(response.values(), response.state_cells());
     }
   }
   if (!svg.empty() && response.has_grid()) {
@@ -481,14 +485,7 @@ int RunScap(const std::vector<std::string>& args) {
     if (!sizes.empty()) std::printf("|A_k| per stage:%s\n", sizes.c_str());
     std::printf("solved in %.3f s\n", result.elapsed_seconds());
     if (absl::GetFlag(FLAGS_values)) {
-      for (int s = 0; s < result.values_size(); ++s) {
-        std::string cell;
-        if (s < result.state_cells_size()) {
-          cell = absl::StrFormat("\t%d,%d", result.state_cells(s).x(),
-                                 result.state_cells(s).y());
-        }
-        std::printf("%d\t%.17g%s\n", s, result.values(s), cell.c_str());
-      }
+      PrintValues(result.values(), result.state_cells());
     }
   }
   if (svg && result.has_grid()) {

@@ -20,6 +20,7 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
+#include "cli_run.h"
 #include "core/complexity/bdm.h"
 #include "gmock/gmock.h"
 #include "google/protobuf/util/json_util.h"
@@ -30,8 +31,6 @@
 #include "kplan/v1/planning.pb.h"
 #include "test_server.h"
 
-extern char** environ;
-
 namespace kplan {
 namespace {
 
@@ -39,56 +38,9 @@ using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-struct Result {
-  int exit_code;
-  std::string out, err;
-};
-
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-// Runs the kplan binary with `args` (no shell: every argument is passed as
-// is), stdin empty, stdout and stderr captured.
-Result RunCli(const std::vector<std::string>& args) {
-  static int counter = 0;
-  const std::string base = absl::StrCat(::testing::TempDir(), "/kplan-jsonl-",
-                                        ::getpid(), "-", counter++);
-  const std::string out = base + ".out", err = base + ".err";
-  std::vector<std::string> owned = {KPLAN_CLI_BINARY};
-  owned.insert(owned.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& a : owned) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 1, out.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0600);
-  posix_spawn_file_actions_addopen(&actions, 2, err.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0600);
-  pid_t pid = -1;
-  const int spawned =
-      posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  Result result{-1, "", ""};
-  if (spawned != 0) {
-    ADD_FAILURE() << "cannot start " << argv[0] << ": " << spawned;
-    return result;
-  }
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  result.out = Slurp(out);
-  result.err = Slurp(err);
-  std::remove(out.c_str());
-  std::remove(err.c_str());
-  return result;
-}
+using Result = testing::CliResult;
+using testing::RunCli;
+using testing::Slurp;
 
 std::vector<std::string> Lines(const std::string& text) {
   return absl::StrSplit(text, '\n', absl::SkipEmpty());

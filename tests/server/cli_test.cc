@@ -12,6 +12,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
+#include "cli_run.h"
 #include "core/complexity/bdm.h"
 #include "gmock/gmock.h"
 #include "google/protobuf/util/json_util.h"
@@ -25,34 +26,9 @@ namespace {
 
 using ::testing::HasSubstr;
 
-struct Result {
-  int exit_code;
-  std::string out, err;
-};
-
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-// Runs the kplan binary with `args` (shell-quoted by the caller).
-Result RunCli(const std::string& args, const std::string& stdin_text = "") {
-  // Unique names: ctest runs the tests of this file in parallel processes.
-  static int counter = 0;
-  const std::string base = absl::StrCat(::testing::TempDir(), "/kplan-cli-",
-                                        ::getpid(), "-", counter++);
-  const std::string in = base + ".in", out = base + ".out", err = base + ".err";
-  std::ofstream(in) << stdin_text;
-  const std::string cmd = absl::StrCat(KPLAN_CLI_BINARY, " ", args, " <", in,
-                                       " >", out, " 2>", err);
-  const int status = std::system(cmd.c_str());
-  Result result{WIFEXITED(status) ? WEXITSTATUS(status) : -1, Slurp(out),
-                Slurp(err)};
-  for (const std::string& f : {in, out, err}) std::remove(f.c_str());
-  return result;
-}
+using Result = testing::CliResult;
+using testing::RunCliShell;
+using testing::Slurp;
 
 class CliTest : public ::testing::Test {
  protected:
@@ -67,10 +43,10 @@ testing::TestServer* CliTest::server_ = nullptr;
 
 TEST_F(CliTest, ComplexityPrintsOneFullPrecisionValuePerLineInOrder) {
   const std::vector<std::string> seqs = {"0123012301", "0000", "3210"};
-  Result r = RunCli(absl::StrCat(Server(),
-                                 " complexity --table=syn-b4 "
-                                 "--partition=recursive --block=4 ",
-                                 absl::StrJoin(seqs, " ")));
+  Result r = RunCliShell(absl::StrCat(Server(),
+                                      " complexity --table=syn-b4 "
+                                      "--partition=recursive --block=4 ",
+                                      absl::StrJoin(seqs, " ")));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::vector<std::string> lines =
       absl::StrSplit(r.out, '\n', absl::SkipEmpty());
@@ -86,48 +62,50 @@ TEST_F(CliTest, ComplexityPrintsOneFullPrecisionValuePerLineInOrder) {
 }
 
 TEST_F(CliTest, ReadsSequencesFromInputFileOrStdin) {
-  Result a = RunCli(Server() + " complexity --table=syn-b2 --input=-",
-                    "# comment\n0101\n\n0011\n");
+  Result a = RunCliShell(Server() + " complexity --table=syn-b2 --input=-",
+                         "# comment\n0101\n\n0011\n");
   ASSERT_EQ(a.exit_code, 0) << a.err;
-  Result b = RunCli(Server() + " complexity --table=syn-b2 0101 0011");
+  Result b = RunCliShell(Server() + " complexity --table=syn-b2 0101 0011");
   EXPECT_EQ(a.out, b.out);
   // One request per sequence gives the same lines in the same order.
   Result c =
-      RunCli(Server() + " complexity --table=syn-b2 --batch=1 0101 0011");
+      RunCliShell(Server() + " complexity --table=syn-b2 --batch=1 0101 0011");
   EXPECT_EQ(c.out, b.out);
   EXPECT_EQ(std::count(a.out.begin(), a.out.end(), '\n'), 2);
 }
 
 TEST_F(CliTest, ServerErrorsGoToStderrWithNonZeroExit) {
-  Result r = RunCli(Server() + " complexity --table=syn-b2 0102");
+  Result r = RunCliShell(Server() + " complexity --table=syn-b2 0102");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_TRUE(r.out.empty());
   EXPECT_THAT(r.err, HasSubstr("INVALID_ARGUMENT"));
   EXPECT_THAT(r.err, HasSubstr("sequences[0]: symbol '2' at position 3"));
-  Result block = RunCli(Server() + " complexity --table=syn-b2 --block=11 01");
+  Result block =
+      RunCliShell(Server() + " complexity --table=syn-b2 --block=11 01");
   EXPECT_EQ(block.exit_code, 1);
   EXPECT_THAT(block.err, HasSubstr("estimator.block"));
 }
 
 TEST_F(CliTest, UsageErrorsExitTwo) {
-  EXPECT_EQ(RunCli(Server() + " complexity --table=syn-b2").exit_code, 2);
-  EXPECT_EQ(RunCli(Server() + " complexity --partition=diagonal 01").exit_code,
-            2);
-  EXPECT_EQ(RunCli(Server() + " frobnicate").exit_code, 2);
-  EXPECT_EQ(RunCli("").exit_code, 2);
+  EXPECT_EQ(RunCliShell(Server() + " complexity --table=syn-b2").exit_code, 2);
+  EXPECT_EQ(
+      RunCliShell(Server() + " complexity --partition=diagonal 01").exit_code,
+      2);
+  EXPECT_EQ(RunCliShell(Server() + " frobnicate").exit_code, 2);
+  EXPECT_EQ(RunCliShell("").exit_code, 2);
 }
 
 TEST_F(CliTest, CopsStreamsTextAndJsonLines) {
   const std::string room =
       " --preset=eval1 --grid=5 --actions=4 --table=syn-b4 --block=8 --k=3";
-  Result text = RunCli(Server() + " cops" + room);
+  Result text = RunCliShell(Server() + " cops" + room);
   ASSERT_EQ(text.exit_code, 0) << text.err;
   EXPECT_THAT(text.out, HasSubstr("#1 "));
   EXPECT_THAT(text.out, HasSubstr("stopped: FOUND_K after 3 solutions"));
   EXPECT_THAT(text.out, HasSubstr("S"));  // the room with the first path
   EXPECT_THAT(text.out, HasSubstr("G"));
   // One CopsResponse per line (cli_jsonl_test.cc parses them).
-  Result jsonl = RunCli(Server() + " cops --format=jsonl" + room);
+  Result jsonl = RunCliShell(Server() + " cops --format=jsonl" + room);
   ASSERT_EQ(jsonl.exit_code, 0) << jsonl.err;
   std::vector<std::string> lines =
       absl::StrSplit(jsonl.out, '\n', absl::SkipEmpty());
@@ -140,7 +118,7 @@ TEST_F(CliTest, CopsStreamsTextAndJsonLines) {
   }
   EXPECT_THAT(lines[3], HasSubstr("\"stop_reason\":\"STOP_REASON_FOUND_K\""));
   const std::string svg = ::testing::TempDir() + "/kplan-cops-test.svg";
-  Result fig = RunCli(Server() + " cops --svg=" + svg + room);
+  Result fig = RunCliShell(Server() + " cops --svg=" + svg + room);
   ASSERT_EQ(fig.exit_code, 0) << fig.err;
   EXPECT_THAT(Slurp(svg), HasSubstr("<polyline"));
   std::remove(svg.c_str());
@@ -152,7 +130,7 @@ TEST_F(CliTest, BudgetStopPrintsTheResultsAndANoteAndExitsZero) {
   const std::string room =
       " --preset=eval1 --grid=12 --actions=4 --table=syn-b4 --block=8 "
       "--k=100000 --max_nodes=200000";
-  Result text = RunCli(Server() + " cops" + room);
+  Result text = RunCliShell(Server() + " cops" + room);
   ASSERT_EQ(text.exit_code, 0) << text.err;
   EXPECT_THAT(text.out, HasSubstr("#1 "));
   EXPECT_THAT(text.out, HasSubstr("stopped: NODE_LIMIT after "));
@@ -161,7 +139,7 @@ TEST_F(CliTest, BudgetStopPrintsTheResultsAndANoteAndExitsZero) {
   EXPECT_THAT(text.err, HasSubstr("which are valid results"));
   EXPECT_THAT(text.err, ::testing::Not(HasSubstr("RESOURCE_EXHAUSTED")));
 
-  Result jsonl = RunCli(Server() + " cops --format=jsonl" + room);
+  Result jsonl = RunCliShell(Server() + " cops --format=jsonl" + room);
   ASSERT_EQ(jsonl.exit_code, 0) << jsonl.err;
   std::vector<std::string> lines =
       absl::StrSplit(jsonl.out, '\n', absl::SkipEmpty());
@@ -172,10 +150,10 @@ TEST_F(CliTest, BudgetStopPrintsTheResultsAndANoteAndExitsZero) {
   // In jsonl the summary's stop_reason says it; stderr stays empty.
   EXPECT_EQ(jsonl.err, "");
 
-  Result memory = RunCli(Server() +
-                         " cops --preset=eval1 --grid=12 --actions=4 "
-                         "--table=syn-b4 --block=8 --k=100000 "
-                         "--max_memory_bytes=16777216");
+  Result memory = RunCliShell(Server() +
+                              " cops --preset=eval1 --grid=12 --actions=4 "
+                              "--table=syn-b4 --block=8 --k=100000 "
+                              "--max_memory_bytes=16777216");
   ASSERT_EQ(memory.exit_code, 0) << memory.err;
   EXPECT_THAT(memory.out, HasSubstr("stopped: MEMORY_LIMIT after "));
   EXPECT_THAT(memory.err, HasSubstr("memory budget"));
@@ -188,7 +166,7 @@ TEST_F(CliTest, JsonLinesCarryActionNames) {
   const std::string plan =
       " plan --format=jsonl --preset=eval1 --grid=5 --actions=4 "
       "--table=syn-b4 --block=8 --beta=0.02 --k=2";
-  Result r = RunCli(Server() + plan);
+  Result r = RunCliShell(Server() + plan);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::vector<std::string> lines =
       absl::StrSplit(r.out, '\n', absl::SkipEmpty());
@@ -198,7 +176,7 @@ TEST_F(CliTest, JsonLinesCarryActionNames) {
   }
   EXPECT_THAT(lines[2], HasSubstr("\"action_names\":[\"right\",\"down\","
                                   "\"left\",\"up\"]"));
-  Result named = RunCli(Server() + plan + " --action_names");
+  Result named = RunCliShell(Server() + plan + " --action_names");
   ASSERT_EQ(named.exit_code, 0) << named.err;
   lines = absl::StrSplit(named.out, '\n', absl::SkipEmpty());
   ASSERT_EQ(lines.size(), 3u);
@@ -209,38 +187,39 @@ TEST_F(CliTest, JsonLinesCarryActionNames) {
 }
 
 TEST_F(CliTest, HelpDocumentsTheExitStatusAndExitsZero) {
-  Result r = RunCli("--help");
+  Result r = RunCliShell("--help");
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("Exit status: 0 on success"));
   EXPECT_THAT(r.out, HasSubstr("node or memory budget"));
   EXPECT_THAT(r.out, HasSubstr("2 on bad usage"));
   EXPECT_THAT(r.out, HasSubstr("kplan.v1.CliError"));
-  Result full = RunCli("--helpfull");
+  Result full = RunCliShell("--helpfull");
   EXPECT_EQ(full.exit_code, 0) << full.err;
   EXPECT_THAT(full.out, HasSubstr("--max_nodes"));
   EXPECT_THAT(full.out, HasSubstr("--start_cell"));
 }
 
 TEST_F(CliTest, InvalidSpecIsReportedWithTheField) {
-  Result r = RunCli(Server() +
-                    " cops --preset=eval1 --grid=5 --actions=4 --table=syn-b4 "
-                    "--block=8 --goal=9,9");
+  Result r =
+      RunCliShell(Server() +
+                  " cops --preset=eval1 --grid=5 --actions=4 --table=syn-b4 "
+                  "--block=8 --goal=9,9");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_THAT(r.err, HasSubstr("automaton.grid.goals[0]"));
 }
 
 TEST_F(CliTest, TablesAndHealth) {
-  Result tables = RunCli(Server() + " tables");
+  Result tables = RunCliShell(Server() + " tables");
   ASSERT_EQ(tables.exit_code, 0) << tables.err;
   EXPECT_THAT(tables.out, HasSubstr("syn-b2"));
   EXPECT_THAT(tables.out, HasSubstr("syn-b4"));
-  Result health = RunCli(Server() + " health");
+  Result health = RunCliShell(Server() + " health");
   EXPECT_EQ(health.exit_code, 0) << health.err;
   EXPECT_EQ(health.out, "SERVING\n");
 }
 
 TEST_F(CliTest, LoadtestReportsThroughputLatencyAndServerRss) {
-  Result r = RunCli(absl::StrCat(
+  Result r = RunCliShell(absl::StrCat(
       Server(),
       " loadtest --preset eval1 --grid 6 --actions 4 --table syn-b4 "
       "--block 8 --k 5 --streams 2 --unary_rate 50 --duration 5s "
@@ -272,7 +251,7 @@ TEST_F(CliTest, LoadtestReportsThroughputLatencyAndServerRss) {
     EXPECT_EQ(report.rss().verdict(), v1::LOADTEST_RSS_VERDICT_FLAT) << r.out;
     EXPECT_EQ(r.exit_code, 0) << r.err;
   }
-  Result text = RunCli(Server() + " loadtest --format xml");
+  Result text = RunCliShell(Server() + " loadtest --format xml");
   EXPECT_EQ(text.exit_code, 2);
   EXPECT_THAT(text.err,
               HasSubstr("--format must be text or jsonl, got \"xml\""));
@@ -360,7 +339,7 @@ TEST(CliFlagsTest, RejectedValuesExitTwoAndEchoTheValue) {
          absl::StrSplit(c.args, ' ', absl::SkipEmpty())) {
       absl::StrAppend(&quoted, " '", arg, "'");
     }
-    Result r = RunCli(none + quoted);
+    Result r = RunCliShell(none + quoted);
     EXPECT_EQ(r.exit_code, 2) << c.args << "\n" << r.err;
     EXPECT_THAT(r.err, HasSubstr(c.message)) << c.args;
     EXPECT_EQ(r.out, "") << c.args;
@@ -368,10 +347,10 @@ TEST(CliFlagsTest, RejectedValuesExitTwoAndEchoTheValue) {
 }
 
 TEST(CliFlagsTest, HelpExitsZeroAndServerErrorsExitOne) {
-  EXPECT_EQ(RunCli("--help").exit_code, 0);
-  EXPECT_EQ(RunCli("--helpfull").exit_code, 0);
-  EXPECT_EQ(RunCli("cops --help").exit_code, 0);
-  Result r = RunCli(
+  EXPECT_EQ(RunCliShell("--help").exit_code, 0);
+  EXPECT_EQ(RunCliShell("--helpfull").exit_code, 0);
+  EXPECT_EQ(RunCliShell("cops --help").exit_code, 0);
+  Result r = RunCliShell(
       "--server=127.0.0.1:1 --timeout_ms=2000 solve "
       "--preset=eval1 --grid=4");
   EXPECT_EQ(r.exit_code, 1);
@@ -380,7 +359,7 @@ TEST(CliFlagsTest, HelpExitsZeroAndServerErrorsExitOne) {
 
 TEST(CliNoServerTest, UnreachableServerIsUnavailable) {
   // Port 1 on loopback: nothing listens there.
-  Result r = RunCli("--server=127.0.0.1:1 --timeout_ms=2000 health");
+  Result r = RunCliShell("--server=127.0.0.1:1 --timeout_ms=2000 health");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_THAT(r.err, HasSubstr("UNAVAILABLE"));
 }
