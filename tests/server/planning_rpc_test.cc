@@ -723,6 +723,21 @@ TEST_F(PlanningRpcTest, GoalPositionIsPlacedInTheRoomAsSized) {
               HasSubstr("give goals or goal_position, not both"));
 }
 
+// A value a newer client might send: refused by name, before any work.
+TEST_F(PlanningRpcTest, UnknownGoalPositionIsRefused) {
+  v1::SolveOptimalRequest request;
+  *request.mutable_automaton() = Room(4);
+  request.mutable_automaton()->mutable_grid()->set_goal_position(
+      static_cast<v1::GridGoalPosition>(99));
+  v1::SolveOptimalResponse response;
+  grpc::ClientContext context;
+  const grpc::Status status =
+      server_->stub().SolveOptimal(&context, request, &response);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(status.error_message(),
+              HasSubstr("automaton.grid.goal_position: unknown value 99"));
+}
+
 TEST_F(PlanningRpcTest, MetricsCountRequestsByMethodAndCode) {
   v1::SolveOptimalRequest request;
   *request.mutable_automaton() = Room(4);
