@@ -38,10 +38,14 @@ spec:
             - configMapRef:
                 name: kplan-ctm-build
           command: ["/bin/sh", "-c"]
+          # kplan-ctm merge holds every table it is given in memory, so the
+          # shards are merged 8 at a time into /data/merge/, those parts
+          # likewise, and so on: memory stays at 9 tables whatever SHARDS
+          # is, and the result is the same file as one merge of all.
           args:
             - |
               set -eu
-              shards=""
+              set --
               i=0
               while [ "$i" -lt "$SHARDS" ]; do
                 f="/data/shards/shard-$i.kctm"
@@ -49,21 +53,44 @@ spec:
                   echo "$f is missing: wait for job/kplan-ctm-shards to complete" >&2
                   exit 1
                 fi
-                shards="$shards $f"
+                set -- "$@" "$f"
                 i=`expr "$i" + 1`
               done
-              kplan-ctm merge $shards --out /data/table.kctm
+              rm -rf /data/merge
+              level=1
+              while [ "$#" -gt 8 ]; do
+                mkdir -p "/data/merge/$level"
+                parts=""
+                k=0
+                while [ "$#" -gt 0 ]; do
+                  group=""
+                  n=0
+                  while [ "$#" -gt 0 ] && [ "$n" -lt 8 ]; do
+                    group="$group $1"
+                    shift
+                    n=`expr "$n" + 1`
+                  done
+                  kplan-ctm merge $group --out "/data/merge/$level/part-$k.kctm" > /dev/null
+                  parts="$parts /data/merge/$level/part-$k.kctm"
+                  k=`expr "$k" + 1`
+                done
+                set -- $parts
+                level=`expr "$level" + 1`
+              done
+              kplan-ctm merge "$@" --out /data/table.kctm
+              rm -rf /data/merge
               kplan-ctm info /data/table.kctm
           volumeMounts:
             - name: data
               mountPath: /data
+          # 9 tables of dense counts at once (docs/ctm-build.md).
           resources:
             requests:
               cpu: "1"
-              memory: "256Mi"
+              memory: "512Mi"
             limits:
               cpu: "1"
-              memory: "256Mi"
+              memory: "512Mi"
           securityContext:
             allowPrivilegeEscalation: false
             readOnlyRootFilesystem: true
