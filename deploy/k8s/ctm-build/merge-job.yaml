@@ -30,6 +30,10 @@ spec:
         runAsGroup: 10001
         fsGroup: 10001
         fsGroupChangePolicy: OnRootMismatch
+        # With the container's settings, what the "restricted" Pod Security
+        # Standard asks for.
+        seccompProfile:
+          type: RuntimeDefault
       containers:
         - name: kplan-ctm
           image: kplan

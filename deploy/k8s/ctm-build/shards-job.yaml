@@ -60,6 +60,10 @@ spec:
         # Makes the volume writable by uid 10001 where the driver supports it.
         fsGroup: 10001
         fsGroupChangePolicy: OnRootMismatch
+        # With the container's settings, what the "restricted" Pod Security
+        # Standard asks for.
+        seccompProfile:
+          type: RuntimeDefault
       containers:
         - name: kplan-ctm
           image: kplan
