@@ -46,6 +46,8 @@ spec:
           # shards are merged 8 at a time into /data/merge/, those parts
           # likewise, and so on: memory stays at 9 tables whatever SHARDS
           # is, and the result is the same file as one merge of all.
+          # (Backticks and expr rather than $(...): the kubelet reads
+          # $(NAME) in args as a variable reference.)
           args:
             - |
               set -eu

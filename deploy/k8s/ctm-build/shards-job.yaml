@@ -77,6 +77,8 @@ spec:
           # pod of another build stops with status 2. A shard whose table
           # exists is done (tables are written whole too: temporary file,
           # then rename), so a rerun of the Job only runs what is left.
+          # (Backticks rather than $(...): the kubelet reads $(NAME) in
+          # args as a variable reference.)
           command: ["/bin/sh", "-c"]
           args:
             - |
