@@ -6,8 +6,57 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/str_format.h"
+#include "core/complexity/ctm_counts.h"
 
 namespace kplan {
+
+uint64_t CtmClassSize(int alphabet, int distinct) {
+  uint64_t size = 1;
+  for (int i = 0; i < distinct; ++i) size *= alphabet - i;
+  return size;
+}
+
+absl::StatusOr<CtmTable> CtmTable::FromCounts(std::string name,
+                                              const CtmCounts& counts) {
+  if (counts.halting_weight == 0) {
+    return absl::FailedPreconditionError(absl::StrFormat(
+        "table %s: no machine halted, so there is no output distribution",
+        name));
+  }
+  const NormalizedIndex& index = *counts.index;
+  const int m = index.alphabet();
+  const double log_halting =
+      std::log2(static_cast<double>(counts.halting_weight));
+  std::vector<std::vector<double>> values;
+  Symbol s[NormalizedIndex::kMaxLength];
+  for (int n = 1; n <= index.max_length(); ++n) {
+    const std::vector<uint64_t>& c = counts.counts[n - 1];
+    std::vector<double> row(index.Size(n),
+                            std::numeric_limits<double>::quiet_NaN());
+    bool any = false;
+    for (uint32_t i = 0; i < row.size(); ++i) {
+      if (c[i] == 0) continue;
+      index.StringAt(n, i, s);
+      int distinct = 0;
+      for (int j = 0; j < n; ++j) distinct = std::max<int>(distinct, s[j] + 1);
+      row[i] = log_halting +
+               std::log2(static_cast<double>(CtmClassSize(m, distinct))) -
+               std::log2(static_cast<double>(c[i]));
+      any = true;
+    }
+    if (!any) break;
+    values.push_back(std::move(row));
+  }
+  if (values.empty()) {
+    return absl::FailedPreconditionError(
+        absl::StrFormat("table %s: no output of length 1 was recorded", name));
+  }
+  if (static_cast<int>(values.size()) == index.max_length()) {
+    return FromValues(std::move(name), counts.index, std::move(values),
+                      counts.provenance);
+  }
+  return FromValues(std::move(name), m, std::move(values), counts.provenance);
+}
 
 absl::StatusOr<CtmTable> CtmTable::FromValues(
     std::string name, int alphabet, std::vector<std::vector<double>> values,

@@ -23,6 +23,16 @@
 
 namespace kplan {
 
+// Machines [begin, end) of seed's random stream (sampled tables): the unit
+// in which samples are split into shards and merged.
+struct CtmSampleRange {
+  uint64_t seed = 0;
+  uint64_t begin = 0;
+  uint64_t end = 0;
+  friend bool operator==(const CtmSampleRange&,
+                         const CtmSampleRange&) = default;
+};
+
 // Where a table's numbers come from; enough to reproduce it.
 struct CtmProvenance {
   std::string method;  // "published", "exhaustive" or "sampled"
@@ -31,9 +41,16 @@ struct CtmProvenance {
   uint64_t samples = 0;     // machines run (sampled) or enumerated
   uint64_t halting = 0;     // of which halted within the step limit
   uint64_t step_limit = 0;  // 0 if unknown
-  uint64_t seed = 0;        // sampled runs only
+  uint64_t seed = 0;        // sampled runs only: the first range's seed
   std::string source;       // free text: command line, publication, file
+  // Sampled tables with counts: each halting output was also recorded
+  // reversed, and the machines behind the counts (sorted, disjoint, adjacent
+  // ranges of one seed joined).
+  bool mirrored = false;
+  std::vector<CtmSampleRange> sample_ranges;
 };
+
+struct CtmCounts;
 
 class CtmTable {
  public:
@@ -44,6 +61,11 @@ class CtmTable {
   static absl::StatusOr<CtmTable> FromValues(
       std::string name, int alphabet, std::vector<std::vector<double>> values,
       CtmProvenance provenance);
+  // Values derived from integer counts (see ctm_counts.h); lengths 1..L for
+  // the largest L at which every length has a produced class.
+  // FAILED_PRECONDITION if nothing halted.
+  static absl::StatusOr<CtmTable> FromCounts(std::string name,
+                                             const CtmCounts& counts);
   // The same over an existing index (its max_length must be values.size()).
   static absl::StatusOr<CtmTable> FromValues(
       std::string name, std::shared_ptr<const NormalizedIndex> index,

@@ -1,11 +1,16 @@
 #include "core/complexity/ctm_table_io.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <bit>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <sstream>
 
 #include "absl/status/status.h"
@@ -36,8 +41,22 @@ static_assert(std::endian::native == std::endian::little,
 //            strings absent from the source)
 //   u64      checksum: FNV-1a over the 8-byte words of everything above
 //            (zero-padded to a multiple of 8)
+//
+// Version 2 (counts), the same up to the sources, then
+//   u32      mirrored (0 or 1)
+//   u32+     sample range count r, then r x (u64 seed, begin, end)
+//   u64      halting_weight, too_long_weight
+//   for n = 1..L: u64 class count (= NormalizedIndex::Size(n)), u64 nonzero
+//            classes z, then z x (varint index gap, varint count): the gap is
+//            the index minus the previous nonzero index (the first: minus -1)
+//   u64      checksum as in version 1
+// Counts files are sparse: most classes of length 12 are never produced.
 constexpr char kMagic[8] = {'K', 'P', 'L', 'A', 'N', 'C', 'T', 'M'};
-constexpr uint32_t kVersion = 1;
+constexpr uint32_t kValuesVersion = 1;
+constexpr uint32_t kCountsVersion = 2;
+// Bounds on what a header may claim, so a corrupt file is refused before
+// it costs memory.
+constexpr uint32_t kMaxSampleRanges = 1 << 20;
 
 uint64_t Checksum(absl::string_view data) {
   uint64_t h = 0xcbf29ce484222325ULL;
@@ -68,6 +87,13 @@ class Writer {
   void PutBytes(const void* p, size_t n) {
     out_.append(static_cast<const char*>(p), n);
   }
+  void PutVarint(uint64_t v) {
+    while (v >= 0x80) {
+      out_.push_back(static_cast<char>((v & 0x7F) | 0x80));
+      v >>= 7;
+    }
+    out_.push_back(static_cast<char>(v));
+  }
   std::string& out() { return out_; }
 
  private:
@@ -97,7 +123,20 @@ class Reader {
     pos_ += n;
     return true;
   }
+  bool GetVarint(uint64_t* v) {
+    uint64_t result = 0;
+    for (int shift = 0; shift < 64 && pos_ < in_.size(); shift += 7) {
+      const uint8_t byte = static_cast<uint8_t>(in_[pos_++]);
+      result |= static_cast<uint64_t>(byte & 0x7F) << shift;
+      if ((byte & 0x80) == 0) {
+        *v = result;
+        return true;
+      }
+    }
+    return false;
+  }
   size_t pos() const { return pos_; }
+  bool done() const { return pos_ == in_.size(); }
 
  private:
   absl::string_view in_;
@@ -144,6 +183,45 @@ absl::StatusOr<std::string> ReadFile(const std::string& path) {
   ss << in.rdbuf();
   if (in.bad()) return absl::DataLossError(absl::StrCat("cannot read ", path));
   return std::move(ss).str();
+}
+
+// Temporary file next to the target, written and fsynced before the rename,
+// so a reader sees the old file or the new one, never a torn one, even if
+// the machine stops (checkpoints rely on it).
+absl::Status WriteFileAtomically(absl::string_view data,
+                                 const std::string& path) {
+  const std::string tmp = absl::StrCat(path, ".tmp");
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd < 0) {
+    return absl::PermissionDeniedError(
+        absl::StrCat("cannot write ", tmp, ": ", std::strerror(errno)));
+  }
+  size_t done = 0;
+  while (done < data.size()) {
+    const ssize_t n = ::write(fd, data.data() + done, data.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int err = errno;
+      ::close(fd);
+      ::unlink(tmp.c_str());
+      return absl::DataLossError(
+          absl::StrCat("cannot write ", tmp, ": ", std::strerror(err)));
+    }
+    done += static_cast<size_t>(n);
+  }
+  if (::fsync(fd) != 0 || ::close(fd) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    return absl::DataLossError(
+        absl::StrCat("cannot write ", tmp, ": ", std::strerror(err)));
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    return absl::DataLossError(absl::StrCat("cannot rename ", tmp, " to ", path,
+                                            ": ", std::strerror(err)));
+  }
+  return absl::OkStatus();
 }
 
 }  // namespace
@@ -261,13 +339,14 @@ absl::StatusOr<CtmTable> ParseCtmTsv(absl::string_view contents,
                               std::move(values), std::move(provenance));
 }
 
-std::string SerializeCtmBinary(const CtmTable& table) {
-  Writer w;
+namespace {
+
+void PutHeader(Writer& w, uint32_t version, int alphabet, int max_length,
+               const CtmProvenance& p) {
   w.PutBytes(kMagic, sizeof(kMagic));
-  w.Put(kVersion);
-  w.Put(static_cast<uint32_t>(table.alphabet()));
-  w.Put(static_cast<uint32_t>(table.max_length()));
-  const CtmProvenance& p = table.provenance();
+  w.Put(version);
+  w.Put(static_cast<uint32_t>(alphabet));
+  w.Put(static_cast<uint32_t>(max_length));
   w.Put(static_cast<uint32_t>(p.states));
   w.Put(static_cast<uint32_t>(p.symbols));
   w.Put(p.samples);
@@ -276,6 +355,121 @@ std::string SerializeCtmBinary(const CtmTable& table) {
   w.Put(p.seed);
   w.PutString(p.method);
   w.PutString(p.source);
+}
+
+struct Header {
+  uint32_t version = 0;
+  std::shared_ptr<const NormalizedIndex> index;
+  CtmProvenance provenance;
+};
+
+absl::Status Corrupt(absl::string_view name, absl::string_view what) {
+  return absl::DataLossError(
+      absl::StrCat(name, ": corrupt binary CTM table (", what, ")"));
+}
+
+// Checks magic and checksum and reads the common header; `r` is left at the
+// first byte after it (the checksum excluded from r's view).
+absl::StatusOr<Header> ReadHeader(absl::string_view contents,
+                                  absl::string_view name, Reader& r) {
+  if (contents.size() < sizeof(kMagic) + 8 ||
+      std::memcmp(contents.data(), kMagic, sizeof(kMagic)) != 0) {
+    return Corrupt(name, "bad magic");
+  }
+  uint64_t stored;
+  std::memcpy(&stored, contents.data() + contents.size() - 8, 8);
+  if (Checksum(contents.substr(0, contents.size() - 8)) != stored) {
+    return Corrupt(name, "checksum mismatch");
+  }
+  r = Reader(contents.substr(0, contents.size() - 8));
+  char magic[8];
+  uint32_t alphabet, max_length, states, symbols;
+  Header h;
+  CtmProvenance& p = h.provenance;
+  if (!r.GetBytes(magic, 8) || !r.Get(&h.version)) {
+    return Corrupt(name, "header");
+  }
+  if (h.version != kValuesVersion && h.version != kCountsVersion) {
+    return absl::FailedPreconditionError(absl::StrFormat(
+        "%s: binary CTM table version %d is not supported (this build reads "
+        "versions %d and %d)",
+        name, h.version, kValuesVersion, kCountsVersion));
+  }
+  if (!r.Get(&alphabet) || !r.Get(&max_length) || !r.Get(&states) ||
+      !r.Get(&symbols) || !r.Get(&p.samples) || !r.Get(&p.halting) ||
+      !r.Get(&p.step_limit) || !r.Get(&p.seed) ||
+      !r.GetString(&p.method, 1 << 10) || !r.GetString(&p.source, 1 << 16)) {
+    return Corrupt(name, "header");
+  }
+  p.states = static_cast<int>(states);
+  p.symbols = static_cast<int>(symbols);
+  absl::StatusOr<NormalizedIndex> created = NormalizedIndex::Create(
+      static_cast<int>(std::min<uint32_t>(alphabet, 1000)),
+      static_cast<int>(std::min<uint32_t>(max_length, 1000)));
+  if (!created.ok()) return Corrupt(name, created.status().message());
+  h.index = std::make_shared<const NormalizedIndex>(*std::move(created));
+  return h;
+}
+
+// The version-2 part after the common header.
+absl::StatusOr<CtmCounts> ReadCounts(Header h, absl::string_view name,
+                                     Reader& r) {
+  CtmCounts c;
+  c.index = std::move(h.index);
+  c.provenance = std::move(h.provenance);
+  CtmProvenance& p = c.provenance;
+  uint32_t mirrored, ranges;
+  if (!r.Get(&mirrored) || mirrored > 1 || !r.Get(&ranges) ||
+      ranges > kMaxSampleRanges) {
+    return Corrupt(name, "sample ranges");
+  }
+  p.mirrored = mirrored == 1;
+  for (uint32_t i = 0; i < ranges; ++i) {
+    CtmSampleRange range;
+    if (!r.Get(&range.seed) || !r.Get(&range.begin) || !r.Get(&range.end) ||
+        range.begin >= range.end) {
+      return Corrupt(name, "sample ranges");
+    }
+    p.sample_ranges.push_back(range);
+  }
+  if (!r.Get(&c.halting_weight) || !r.Get(&c.too_long_weight) ||
+      c.too_long_weight > c.halting_weight) {
+    return Corrupt(name, "weights");
+  }
+  // Recorded weight can never exceed the halting weight, which bounds every
+  // count and keeps the sum from overflowing.
+  uint64_t recorded = c.too_long_weight;
+  c.counts.resize(c.index->max_length());
+  for (int n = 1; n <= c.index->max_length(); ++n) {
+    uint64_t size, nonzero;
+    if (!r.Get(&size) || size != c.index->Size(n) || !r.Get(&nonzero) ||
+        nonzero > size) {
+      return Corrupt(name, "class count");
+    }
+    std::vector<uint64_t>& row = c.counts[n - 1];
+    row.assign(size, 0);
+    uint64_t next = 0;  // smallest index the next entry may take
+    for (uint64_t k = 0; k < nonzero; ++k) {
+      uint64_t gap, count;
+      if (!r.GetVarint(&gap) || !r.GetVarint(&count) || count == 0 ||
+          gap >= size - next || count > c.halting_weight - recorded) {
+        return Corrupt(name, "counts");
+      }
+      row[next + gap] = count;
+      next += gap + 1;
+      recorded += count;
+    }
+  }
+  if (!r.done()) return Corrupt(name, "trailing bytes");
+  return c;
+}
+
+}  // namespace
+
+std::string SerializeCtmBinary(const CtmTable& table) {
+  Writer w;
+  PutHeader(w, kValuesVersion, table.alphabet(), table.max_length(),
+            table.provenance());
   const double nan = std::numeric_limits<double>::quiet_NaN();
   for (int n = 1; n <= table.max_length(); ++n) {
     const uint32_t size = table.index().Size(n);
@@ -288,56 +482,78 @@ std::string SerializeCtmBinary(const CtmTable& table) {
   return std::move(w.out());
 }
 
-absl::StatusOr<CtmTable> ParseCtmBinary(absl::string_view contents,
-                                        std::string name) {
-  auto corrupt = [&](absl::string_view what) {
-    return absl::DataLossError(
-        absl::StrCat(name, ": corrupt binary CTM table (", what, ")"));
-  };
-  if (contents.size() < sizeof(kMagic) + 8 ||
-      std::memcmp(contents.data(), kMagic, sizeof(kMagic)) != 0) {
-    return corrupt("bad magic");
+std::string SerializeCtmCounts(const CtmCounts& c) {
+  Writer w;
+  const CtmProvenance& p = c.provenance;
+  PutHeader(w, kCountsVersion, c.alphabet(), c.max_length(), p);
+  w.Put(static_cast<uint32_t>(p.mirrored ? 1 : 0));
+  w.Put(static_cast<uint32_t>(p.sample_ranges.size()));
+  for (const CtmSampleRange& range : p.sample_ranges) {
+    w.Put(range.seed);
+    w.Put(range.begin);
+    w.Put(range.end);
   }
-  uint64_t stored;
-  std::memcpy(&stored, contents.data() + contents.size() - 8, 8);
-  if (Checksum(contents.substr(0, contents.size() - 8)) != stored) {
-    return corrupt("checksum mismatch");
-  }
-  Reader r(contents.substr(0, contents.size() - 8));
-  char magic[8];
-  uint32_t version, alphabet, max_length, states, symbols;
-  CtmProvenance p;
-  if (!r.GetBytes(magic, 8) || !r.Get(&version)) return corrupt("header");
-  if (version != kVersion) {
-    return absl::FailedPreconditionError(absl::StrFormat(
-        "%s: binary CTM table version %d is not supported (this build reads "
-        "version %d)",
-        name, version, kVersion));
-  }
-  if (!r.Get(&alphabet) || !r.Get(&max_length) || !r.Get(&states) ||
-      !r.Get(&symbols) || !r.Get(&p.samples) || !r.Get(&p.halting) ||
-      !r.Get(&p.step_limit) || !r.Get(&p.seed) ||
-      !r.GetString(&p.method, 1 << 10) || !r.GetString(&p.source, 1 << 16)) {
-    return corrupt("header");
-  }
-  p.states = static_cast<int>(states);
-  p.symbols = static_cast<int>(symbols);
-  absl::StatusOr<NormalizedIndex> created = NormalizedIndex::Create(
-      static_cast<int>(std::min<uint32_t>(alphabet, 1000)),
-      static_cast<int>(std::min<uint32_t>(max_length, 1000)));
-  if (!created.ok()) return corrupt(created.status().message());
-  auto index = std::make_shared<const NormalizedIndex>(*std::move(created));
-  std::vector<std::vector<double>> values(max_length);
-  for (uint32_t n = 1; n <= max_length; ++n) {
-    uint64_t count;
-    if (!r.Get(&count) || count != index->Size(n)) return corrupt("row count");
-    values[n - 1].resize(count);
-    if (!r.GetBytes(values[n - 1].data(), count * sizeof(double))) {
-      return corrupt("truncated values");
+  w.Put(c.halting_weight);
+  w.Put(c.too_long_weight);
+  for (int n = 1; n <= c.max_length(); ++n) {
+    const std::vector<uint64_t>& row = c.counts[n - 1];
+    uint64_t nonzero = 0;
+    for (uint64_t v : row) nonzero += v != 0;
+    w.Put(static_cast<uint64_t>(row.size()));
+    w.Put(nonzero);
+    uint64_t next = 0;
+    for (uint64_t i = 0; i < row.size(); ++i) {
+      if (row[i] == 0) continue;
+      w.PutVarint(i - next);
+      w.PutVarint(row[i]);
+      next = i + 1;
     }
   }
-  return CtmTable::FromValues(std::move(name), std::move(index),
-                              std::move(values), std::move(p));
+  w.Put(Checksum(w.out()));
+  return std::move(w.out());
+}
+
+absl::StatusOr<CtmCounts> ParseCtmCounts(absl::string_view contents,
+                                         absl::string_view name) {
+  const absl::Status values_only = absl::FailedPreconditionError(absl::StrCat(
+      name,
+      " stores CTM values only (a published table, a TSV file or a version-1 "
+      "binary table), not the counts they came from, so it cannot be merged "
+      "or extended"));
+  if (contents.size() < sizeof(kMagic) ||
+      std::memcmp(contents.data(), kMagic, sizeof(kMagic)) != 0) {
+    return values_only;
+  }
+  Reader r(contents);
+  absl::StatusOr<Header> h = ReadHeader(contents, name, r);
+  if (!h.ok()) return h.status();
+  if (h->version != kCountsVersion) return values_only;
+  return ReadCounts(*std::move(h), name, r);
+}
+
+absl::StatusOr<CtmTable> ParseCtmBinary(absl::string_view contents,
+                                        std::string name) {
+  Reader r(contents);
+  absl::StatusOr<Header> h = ReadHeader(contents, name, r);
+  if (!h.ok()) return h.status();
+  if (h->version == kCountsVersion) {
+    absl::StatusOr<CtmCounts> counts = ReadCounts(*std::move(h), name, r);
+    if (!counts.ok()) return counts.status();
+    return CtmTable::FromCounts(std::move(name), *counts);
+  }
+  std::vector<std::vector<double>> values(h->index->max_length());
+  for (int n = 1; n <= h->index->max_length(); ++n) {
+    uint64_t count;
+    if (!r.Get(&count) || count != h->index->Size(n)) {
+      return Corrupt(name, "row count");
+    }
+    values[n - 1].resize(count);
+    if (!r.GetBytes(values[n - 1].data(), count * sizeof(double))) {
+      return Corrupt(name, "truncated values");
+    }
+  }
+  return CtmTable::FromValues(std::move(name), std::move(h->index),
+                              std::move(values), std::move(h->provenance));
 }
 
 std::string SerializeCtmTsv(const CtmTable& table) {
@@ -380,23 +596,20 @@ absl::StatusOr<CtmTable> LoadCtmTable(const std::string& path,
   return ParseCtmTable(*contents, CtmTableNameFromPath(path), tsv_alphabet);
 }
 
+absl::StatusOr<CtmCounts> LoadCtmCounts(const std::string& path) {
+  absl::StatusOr<std::string> contents = ReadFile(path);
+  if (!contents.ok()) return contents.status();
+  return ParseCtmCounts(*contents, path);
+}
+
 absl::Status WriteCtmTable(const CtmTable& table, const std::string& path) {
   const bool tsv = absl::EndsWith(path, ".tsv");
-  const std::string data =
-      tsv ? SerializeCtmTsv(table) : SerializeCtmBinary(table);
-  const std::string tmp = absl::StrCat(path, ".tmp");
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return absl::PermissionDeniedError("cannot write " + tmp);
-    out.write(data.data(), static_cast<std::streamsize>(data.size()));
-    out.close();
-    if (!out) return absl::DataLossError("cannot write " + tmp);
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    return absl::DataLossError(
-        absl::StrCat("cannot rename ", tmp, " to ", path));
-  }
-  return absl::OkStatus();
+  return WriteFileAtomically(
+      tsv ? SerializeCtmTsv(table) : SerializeCtmBinary(table), path);
+}
+
+absl::Status WriteCtmCounts(const CtmCounts& counts, const std::string& path) {
+  return WriteFileAtomically(SerializeCtmCounts(counts), path);
 }
 
 }  // namespace kplan

@@ -3,6 +3,7 @@ target_sources(kplan_core PRIVATE
   counts_to_table.cc
   ctm_builder.cc
   machine.cc
+  merge_counts.cc
   output_counts.cc
   sampler.cc
   simulator.cc

@@ -1,26 +1,23 @@
-// Conversion of output counts into a CTM table.
-//
-// CTM(class) = -log2( count(class) / (|class| * halting_weight) ), where
-// count(class) sums the counts of every labeling of the class and |class| =
-// m! / (m - k)! is the number of its labelings (k distinct symbols): the
-// value is the average of D over the labelings, as the published tables
-// store it. Classes never produced are absent (NaN). The table keeps lengths
-// 1..L for the largest L at which every length has a produced class, since a
-// CtmTable needs values at each length.
+// Conversion of an OutputCounts accumulator into counts and into a CTM table
+// (the formula is CtmTable::FromCounts, core/complexity/ctm_counts.h).
 #ifndef KPLAN_CORE_CTM_COUNTS_TO_TABLE_H_
 #define KPLAN_CORE_CTM_COUNTS_TO_TABLE_H_
 
 #include <string>
 
 #include "absl/status/statusor.h"
+#include "core/complexity/ctm_counts.h"
 #include "core/complexity/ctm_table.h"
 #include "core/ctm/output_counts.h"
 
 namespace kplan::ctm {
 
-// Number of labelings over `alphabet` symbols of a string with `distinct`
-// distinct symbols.
-uint64_t ClassSize(int alphabet, int distinct);
+// The class counts of `counts` (not per-string counts) with `provenance`.
+CtmCounts ToCtmCounts(const OutputCounts& counts, CtmProvenance provenance);
+
+// An accumulator holding `counts`, to continue a build from them.
+// INVALID_ARGUMENT if the alphabet or length is outside OutputCounts' range.
+absl::StatusOr<OutputCounts> FromCtmCounts(const CtmCounts& counts);
 
 // FAILED_PRECONDITION if nothing halted.
 absl::StatusOr<CtmTable> CountsToTable(const OutputCounts& counts,

@@ -7,10 +7,18 @@
 // and integer counts are summed at the end, so a complete run gives the same
 // counts for any number of threads.
 //
+// A sampled run covers machines [first_sample, first_sample + samples) of
+// the seed's stream, or the shard_index-th of shard_count contiguous parts
+// of it (split at chunk boundaries), so that the shards' counts add up to
+// the whole run's. It can continue from counts of an earlier, stopped run of
+// the same range (resume), and hands its counts to `checkpoint` every
+// checkpoint_interval.
+//
 // A run stops early, at a unit boundary, when *cancel becomes true or the
 // time budget is spent; the result is then a valid partial distribution whose
-// provenance records the machines actually run (complete == false). Progress
-// is reported from the calling thread.
+// provenance records the machines actually run (complete == false): for a
+// sampled run a prefix of its range, so it equals a complete run of that
+// prefix. Progress is reported from the calling thread.
 //
 // BuildCtm() is thread-compatible: concurrent calls share nothing.
 #ifndef KPLAN_CORE_CTM_CTM_BUILDER_H_
@@ -23,6 +31,7 @@
 
 #include "absl/status/statusor.h"
 #include "absl/time/time.h"
+#include "core/complexity/ctm_counts.h"
 #include "core/complexity/ctm_table.h"
 #include "core/ctm/output_counts.h"
 
@@ -43,9 +52,12 @@ struct BuildOptions {
   int states = 0;
   int symbols = 0;
   bool exhaustive = false;
-  uint64_t samples = 0;     // sampled runs: machines to draw
-  uint64_t step_limit = 0;  // 0: DefaultStepLimit(states, symbols)
-  int max_length = 12;      // longer outputs count as halting, unrecorded
+  uint64_t samples = 0;       // sampled runs: machines to draw
+  uint64_t first_sample = 0;  // ... from this one on (a chunk multiple)
+  int shard_index = 0;        // this part of the range ...
+  int shard_count = 1;        // ... of this many
+  uint64_t step_limit = 0;    // 0: DefaultStepLimit(states, symbols)
+  int max_length = 12;        // longer outputs count as halting, unrecorded
   uint64_t seed = 1;
   int threads = 0;  // 0: std::thread::hardware_concurrency()
   // Exhaustive reductions and non-halting filters (all exact; off only to
@@ -58,6 +70,15 @@ struct BuildOptions {
   const std::atomic<bool>* cancel = nullptr;  // may be set from any thread
   std::function<void(const BuildProgress&)> progress;
   absl::Duration progress_interval = absl::Seconds(1);
+  // Sampled runs: counts of this run's range done so far (a prefix of it,
+  // from the same space, step limit, lengths, mirroring and seed), to go on
+  // from; see CheckResume.
+  const CtmCounts* resume = nullptr;
+  // Sampled runs: called from the calling thread with the counts of the
+  // prefix done so far, every checkpoint_interval (and never after the
+  // last unit). A non-OK status stops the run with that error.
+  std::function<absl::Status(const CtmCounts&)> checkpoint;
+  absl::Duration checkpoint_interval = absl::Minutes(5);
 };
 
 struct BuildResult {
@@ -76,6 +97,20 @@ uint64_t DefaultStepLimit(int states, int symbols);
 
 // The kplan-ctm command line that reproduces a build.
 std::string BuildCommand(const BuildOptions& options);
+
+// Machines [begin, end) that a sampled run covers (its shard of its range).
+// INVALID_ARGUMENT for a range not starting at a chunk boundary, a bad shard
+// or more shards than chunks.
+absl::StatusOr<CtmSampleRange> SampleRangeOf(const BuildOptions& options);
+
+// The source text of sampled counts: the build command of each range, so
+// the shards of a run merged describe themselves as that run.
+std::string SampledSource(const CtmProvenance& provenance, int max_length);
+
+// OK if `counts` can be continued by a run with `options`: the same space,
+// step limit, lengths and mirroring, and one range of the run's seed that is
+// a prefix of the run's range ending at a chunk boundary or at its end.
+absl::Status CheckResume(const CtmCounts& counts, const BuildOptions& options);
 
 // INVALID_ARGUMENT for a bad space, an exhaustive space too large for 64-bit
 // counts, a sampled run without samples, or bad lengths.

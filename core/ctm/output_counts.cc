@@ -66,19 +66,27 @@ uint64_t OutputCounts::StringCount(absl::Span<const Symbol> s) const {
   return it->second / OrbitSize(s);
 }
 
-void OutputCounts::Merge(const OutputCounts& other) {
+void OutputCounts::AddCounts(
+    const std::vector<std::vector<uint64_t>>& class_counts, uint64_t machines,
+    uint64_t halting_machines, uint64_t halting_weight,
+    uint64_t too_long_weight) {
   for (size_t n = 0; n < class_counts_.size(); ++n) {
     std::vector<uint64_t>& mine = class_counts_[n];
-    const std::vector<uint64_t>& theirs = other.class_counts_[n];
+    const std::vector<uint64_t>& theirs = class_counts[n];
     for (size_t i = 0; i < mine.size(); ++i) mine[i] += theirs[i];
   }
+  machines_ += machines;
+  halting_machines_ += halting_machines;
+  halting_weight_ += halting_weight;
+  too_long_weight_ += too_long_weight;
+}
+
+void OutputCounts::Merge(const OutputCounts& other) {
+  AddCounts(other.class_counts_, other.machines_, other.halting_machines_,
+            other.halting_weight_, other.too_long_weight_);
   for (const auto& [key, count] : other.orbit_counts_) {
     orbit_counts_[key] += count;
   }
-  machines_ += other.machines_;
-  halting_machines_ += other.halting_machines_;
-  halting_weight_ += other.halting_weight_;
-  too_long_weight_ += other.too_long_weight_;
 }
 
 }  // namespace kplan::ctm

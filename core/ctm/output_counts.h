@@ -79,6 +79,17 @@ class OutputCounts {
   uint64_t ClassCount(int length, uint32_t index) const {
     return class_counts_[length - 1][index];
   }
+  // All class counts of `length`, indexed by NormalizedIndex.
+  const std::vector<uint64_t>& class_counts(int length) const {
+    return class_counts_[length - 1];
+  }
+  // Adds counts kept elsewhere (a checkpoint): per-length class counts of
+  // this instance's shape and the totals they came with. REQUIRES:
+  // class_counts has max_length() rows of the index's sizes.
+  void AddCounts(const std::vector<std::vector<uint64_t>>& class_counts,
+                 uint64_t machines, uint64_t halting_machines,
+                 uint64_t halting_weight, uint64_t too_long_weight);
+
   // Exact count of one string. REQUIRES: tracks_strings(), 1 <= s.size() <=
   // max_length(), symbols < alphabet().
   uint64_t StringCount(absl::Span<const Symbol> s) const;

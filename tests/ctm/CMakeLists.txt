@@ -1,2 +1,3 @@
 kplan_add_test(ctm_engine_test SOURCES ctm_engine_test.cc)
 kplan_add_test(ctm_table_build_test SOURCES ctm_table_build_test.cc)
+kplan_add_test(ctm_merge_test SOURCES ctm_merge_test.cc)

@@ -302,7 +302,9 @@ TEST(SampledTest, TimeBudgetGivesValidPrefix) {
   EXPECT_GT(ran, 0u);
   EXPECT_EQ(ran % Sampler::kChunkSize, 0u);
   EXPECT_EQ(partial->provenance.samples, ran);
-  EXPECT_THAT(partial->provenance.source, ::testing::HasSubstr("PARTIAL"));
+  ASSERT_EQ(partial->provenance.sample_ranges.size(), 1u);
+  EXPECT_EQ(partial->provenance.sample_ranges[0],
+            (CtmSampleRange{9, 0, ran}));
   absl::StatusOr<BuildResult> full = BuildCtm(Sampled(4, 4, ran, 9, 1));
   ASSERT_TRUE(full.ok());
   ExpectSameCounts(partial->counts, full->counts);

@@ -1,5 +1,6 @@
 # kplan-ctm: builds, compares, inspects and converts CTM tables.
-add_executable(kplan-ctm main.cc build_command.cc table_commands.cc)
+add_executable(kplan-ctm main.cc build_command.cc merge_commands.cc
+  table_commands.cc)
 target_link_libraries(kplan-ctm PRIVATE kplan_core
   absl::flags absl::flags_parse absl::flags_usage)
 

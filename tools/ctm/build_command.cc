@@ -1,15 +1,21 @@
-// kplan-ctm build: runs BuildCtm with a progress line and Ctrl-C handling,
-// and writes the table.
+// kplan-ctm build: runs BuildCtm with a progress line, Ctrl-C / SIGTERM
+// handling and checkpoints, and writes the table.
 #include <unistd.h>
 
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "absl/flags/flag.h"
+#include "absl/strings/match.h"
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "core/complexity/ctm_counts.h"
 #include "core/complexity/ctm_table_io.h"
 #include "core/ctm/counts_to_table.h"
 #include "core/ctm/ctm_builder.h"
@@ -20,17 +26,51 @@ namespace {
 
 std::atomic<bool> g_cancel{false};
 
-// First Ctrl-C (or SIGTERM): finish the running units and write a partial
-// table; a second one kills the process.
+// First Ctrl-C (or SIGTERM): finish the running units and write the
+// checkpoint (or a partial table); a second one kills the process.
 void OnInterrupt(int sig) {
   g_cancel.store(true);
   std::signal(sig, SIG_DFL);
+}
+
+int Fail(const absl::Status& s) {
+  std::fprintf(stderr, "%s\n", s.ToString().c_str());
+  return 1;
 }
 
 std::string Duration(double s) {
   if (s < 60) return absl::StrFormat("%.1fs", s);
   if (s < 3600) return absl::StrFormat("%dm%02ds", int(s) / 60, int(s) % 60);
   return absl::StrFormat("%dh%02dm", int(s) / 3600, (int(s) / 60) % 60);
+}
+
+// "I/N" -> (I, N); false if malformed.
+bool ParseShard(const std::string& text, int* index, int* count) {
+  const size_t slash = text.find('/');
+  return slash != std::string::npos &&
+         absl::SimpleAtoi(text.substr(0, slash), index) &&
+         absl::SimpleAtoi(text.substr(slash + 1), count);
+}
+
+void PrintProgress(bool tty, const ctm::BuildProgress& p) {
+  std::fprintf(stderr,
+               "%s[%6.2f%%] %.4g machines, %.4g halting, %.3g machines/s, "
+               "units %llu/%llu, elapsed %s, ETA %s   %s",
+               tty ? "\r" : "", 100 * p.fraction,
+               static_cast<double>(p.machines), static_cast<double>(p.halting),
+               p.machines_per_s, static_cast<unsigned long long>(p.units_done),
+               static_cast<unsigned long long>(p.units_total),
+               Duration(p.elapsed_s).c_str(), Duration(p.eta_s).c_str(),
+               tty ? "" : "\n");
+}
+
+// The table file a build writes: counts (.kctm) or values (.tsv).
+absl::Status WriteBuild(const CtmCounts& counts, const std::string& path) {
+  if (!absl::EndsWith(path, ".tsv")) return WriteCtmCounts(counts, path);
+  absl::StatusOr<CtmTable> table =
+      CtmTable::FromCounts(CtmTableNameFromPath(path), counts);
+  if (!table.ok()) return table.status();
+  return WriteCtmTable(*table, path);
 }
 
 }  // namespace
@@ -50,8 +90,15 @@ int RunBuild(const std::vector<std::string>& args) {
   o.symbols = absl::GetFlag(FLAGS_symbols);
   o.exhaustive = absl::GetFlag(FLAGS_exhaustive);
   o.samples = absl::GetFlag(FLAGS_samples);
+  o.first_sample = absl::GetFlag(FLAGS_first_sample);
   if (o.exhaustive && o.samples != 0) {
     std::fprintf(stderr, "give either --exhaustive or --samples, not both\n");
+    return 2;
+  }
+  if (const std::string shard = absl::GetFlag(FLAGS_shard);
+      !shard.empty() && !ParseShard(shard, &o.shard_index, &o.shard_count)) {
+    std::fprintf(stderr, "--shard must be I/N (e.g. 3/8), got \"%s\"\n",
+                 shard.c_str());
     return 2;
   }
   o.step_limit = absl::GetFlag(FLAGS_max_steps);
@@ -65,18 +112,36 @@ int RunBuild(const std::vector<std::string>& args) {
   o.cancel = &g_cancel;
   const bool tty = isatty(STDERR_FILENO);
   o.progress_interval = tty ? absl::Seconds(1) : absl::Seconds(30);
-  o.progress = [tty](const ctm::BuildProgress& p) {
-    std::fprintf(stderr,
-                 "%s[%6.2f%%] %.4g machines, %.4g halting, %.3g machines/s, "
-                 "units %llu/%llu, elapsed %s, ETA %s   %s",
-                 tty ? "\r" : "", 100 * p.fraction,
-                 static_cast<double>(p.machines),
-                 static_cast<double>(p.halting), p.machines_per_s,
-                 static_cast<unsigned long long>(p.units_done),
-                 static_cast<unsigned long long>(p.units_total),
-                 Duration(p.elapsed_s).c_str(), Duration(p.eta_s).c_str(),
-                 tty ? "" : "\n");
-  };
+  o.progress = [tty](const ctm::BuildProgress& p) { PrintProgress(tty, p); };
+
+  const std::string checkpoint = absl::GetFlag(FLAGS_checkpoint);
+  std::optional<CtmCounts> resume;
+  if (!checkpoint.empty()) {
+    if (o.exhaustive) {
+      std::fprintf(stderr, "an exhaustive build takes no --checkpoint\n");
+      return 2;
+    }
+    if (std::filesystem::exists(checkpoint)) {
+      absl::StatusOr<CtmCounts> c = LoadCtmCounts(checkpoint);
+      if (!c.ok()) return Fail(c.status());
+      if (absl::Status s = ctm::CheckResume(*c, o); !s.ok()) {
+        return Fail(absl::Status(s.code(),
+                                 absl::StrCat(checkpoint, ": ", s.message())));
+      }
+      const CtmSampleRange& done = c->provenance.sample_ranges[0];
+      std::fprintf(stderr, "continuing from %s: machines [%llu, %llu) done\n",
+                   checkpoint.c_str(),
+                   static_cast<unsigned long long>(done.begin),
+                   static_cast<unsigned long long>(done.end));
+      resume = *std::move(c);
+      o.resume = &*resume;
+    }
+    o.checkpoint_interval = absl::GetFlag(FLAGS_checkpoint_interval);
+    o.checkpoint = [&checkpoint](const CtmCounts& c) {
+      return WriteCtmCounts(c, checkpoint);
+    };
+  }
+
   std::signal(SIGINT, OnInterrupt);
   std::signal(SIGTERM, OnInterrupt);
   absl::StatusOr<ctm::BuildResult> r = ctm::BuildCtm(o);
@@ -87,31 +152,41 @@ int RunBuild(const std::vector<std::string>& args) {
     std::fprintf(stderr, "build failed: %s\n", r.status().ToString().c_str());
     return 1;
   }
-  CtmProvenance provenance = r->provenance;
-  absl::StrAppendFormat(&provenance.source, "; %.0f s on %d threads",
-                        r->seconds, r->threads);
-  absl::StatusOr<CtmTable> table = ctm::CountsToTable(
-      r->counts, CtmTableNameFromPath(out), std::move(provenance));
-  if (!table.ok()) {
-    std::fprintf(stderr, "%s\n", table.status().ToString().c_str());
-    return 1;
+  const CtmCounts counts = ctm::ToCtmCounts(r->counts, r->provenance);
+  const uint64_t ran = r->counts.machines() -
+                       (resume.has_value() ? resume->provenance.samples : 0);
+  if (!r->complete && !checkpoint.empty()) {
+    if (r->counts.machines() > 0) {
+      if (absl::Status s = WriteCtmCounts(counts, checkpoint); !s.ok()) {
+        return Fail(s);
+      }
+    }
+    std::printf(
+        "stopped after %llu machines (%llu of this range in all); counts in "
+        "%s: run the same command again to continue\n",
+        static_cast<unsigned long long>(ran),
+        static_cast<unsigned long long>(r->counts.machines()),
+        checkpoint.c_str());
+    return kExitStopped;
   }
-  if (absl::Status s = WriteCtmTable(*table, out); !s.ok()) {
-    std::fprintf(stderr, "%s\n", s.ToString().c_str());
-    return 1;
+  if (absl::Status s = WriteBuild(counts, out); !s.ok()) return Fail(s);
+  if (!checkpoint.empty() && checkpoint != out) {
+    std::filesystem::remove(checkpoint);
   }
+  absl::StatusOr<CtmTable> table = CtmTable::FromCounts(out, counts);
   std::printf(
       "%s: %s (%d,%d), %llu machines, %llu halting, step limit %llu%s\n"
       "  %.2f s on %d threads: %.4g steps/s, %.4g machines/s\n"
       "  lengths 1..%d, %llu classes present\n",
-      out.c_str(), table->provenance().method.c_str(), o.states, o.symbols,
+      out.c_str(), r->provenance.method.c_str(), o.states, o.symbols,
       static_cast<unsigned long long>(r->counts.machines()),
       static_cast<unsigned long long>(r->counts.halting_machines()),
-      static_cast<unsigned long long>(table->provenance().step_limit),
+      static_cast<unsigned long long>(r->provenance.step_limit),
       r->complete ? "" : " (PARTIAL)", r->seconds, r->threads,
-      r->steps / r->seconds, r->counts.machines() / r->seconds,
-      table->max_length(), static_cast<unsigned long long>(table->rows()));
-  return 0;
+      r->steps / r->seconds, ran / r->seconds,
+      table.ok() ? table->max_length() : 0,
+      static_cast<unsigned long long>(table.ok() ? table->rows() : 0));
+  return r->complete ? 0 : kExitStopped;
 }
 
 }  // namespace kplan::ctm_tool
