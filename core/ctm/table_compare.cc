@@ -8,6 +8,7 @@
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "core/ctm/random.h"
 
 namespace kplan::ctm {
 namespace {
@@ -26,6 +27,34 @@ std::vector<double> Ranks(absl::Span<const double> v) {
     i = j + 1;
   }
   return rank;
+}
+
+// Fills s (its size given) with a sequence of `kind` over m symbols.
+void RandomSequence(SequenceKind kind, uint32_t m, Rng& rng,
+                    std::vector<Symbol>& s) {
+  const uint32_t family = kind == SequenceKind::kUniform ? 0 : rng.Below(3);
+  if (family == 0) {
+    // Uniform over the first k symbols of a random relabeling (k = m for
+    // kUniform).
+    const uint32_t k = kind == SequenceKind::kUniform ? m : 1 + rng.Below(m);
+    const Symbol offset = static_cast<Symbol>(rng.Below(m));
+    for (Symbol& c : s) c = static_cast<Symbol>((offset + rng.Below(k)) % m);
+  } else if (family == 1) {
+    Symbol pattern[12];
+    const uint32_t period = 1 + rng.Below(12);
+    for (uint32_t i = 0; i < period; ++i) {
+      pattern[i] = static_cast<Symbol>(rng.Below(m));
+    }
+    for (size_t i = 0; i < s.size(); ++i) s[i] = pattern[i % period];
+  } else {
+    // A run continues with probability 1 - 1/mean.
+    const uint32_t mean = 1 + rng.Below(8);
+    Symbol c = static_cast<Symbol>(rng.Below(m));
+    for (Symbol& x : s) {
+      x = c;
+      if (rng.Below(mean) == 0) c = static_cast<Symbol>(rng.Below(m));
+    }
+  }
 }
 
 }  // namespace
@@ -105,6 +134,60 @@ std::string FormatComparison(const TableComparison& c) {
   for (const LengthComparison& l : c.lengths) line(l);
   line(c.overall);
   return out;
+}
+
+absl::StatusOr<BdmAgreement> CompareBdm(std::shared_ptr<const CtmTable> a,
+                                        std::shared_ptr<const CtmTable> b,
+                                        const BdmConfig& config,
+                                        SequenceKind kind, int sequences,
+                                        int max_length, uint64_t seed) {
+  if (a->alphabet() != b->alphabet()) {
+    return absl::InvalidArgumentError(
+        absl::StrFormat("tables %s and %s have alphabets %d and %d", a->name(),
+                        b->name(), a->alphabet(), b->alphabet()));
+  }
+  if (sequences < 1 || max_length < 1) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "need sequences >= 1 and max_length >= 1, got %d and %d", sequences,
+        max_length));
+  }
+  absl::StatusOr<BdmEstimator> ea = BdmEstimator::Create(a, config);
+  if (!ea.ok()) return ea.status();
+  absl::StatusOr<BdmEstimator> eb = BdmEstimator::Create(b, config);
+  if (!eb.ok()) return eb.status();
+  BdmAgreement result;
+  result.kind = kind;
+  result.sequences = sequences;
+  result.max_length = max_length;
+  result.seed = seed;
+  result.config = config;
+  Rng rng(seed, 0);
+  std::vector<Symbol> s;
+  const uint32_t m = static_cast<uint32_t>(a->alphabet());
+  for (int k = 0; k < sequences; ++k) {
+    s.resize(1 + rng.Below(static_cast<uint32_t>(max_length)));
+    RandomSequence(kind, m, rng, s);
+    const double x = ea->EstimateUnchecked(s), y = eb->EstimateUnchecked(s);
+    result.mean_a += x;
+    result.mean_b += y;
+    result.mean_abs_diff += std::abs(x - y);
+    result.max_abs_diff = std::max(result.max_abs_diff, std::abs(x - y));
+  }
+  result.mean_a /= sequences;
+  result.mean_b /= sequences;
+  result.mean_abs_diff /= sequences;
+  return result;
+}
+
+std::string FormatBdmAgreement(const BdmAgreement& a) {
+  return absl::StrFormat(
+      "BDM (%s, block %d, min length %d) of %d %s random sequences of length "
+      "1..%d (seed %d): mean |A - B| %.3f bits, max %.3f bits (mean A %.2f, "
+      "mean B %.2f)\n",
+      PartitionName(a.config.partition), a.config.block, a.config.min_length,
+      a.sequences, a.kind == SequenceKind::kUniform ? "uniform" : "structured",
+      a.max_length, a.seed, a.mean_abs_diff, a.max_abs_diff, a.mean_a,
+      a.mean_b);
 }
 
 }  // namespace kplan::ctm

@@ -2,6 +2,7 @@
 // agreement with the published tables when ../shared is available.
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -85,6 +86,45 @@ TEST(CtmTableBuildTest, SpearmanBasics) {
   EXPECT_DOUBLE_EQ(SpearmanCorrelation({1, 2, 3, 4}, {4, 3, 2, 1}), -1.0);
   // Ties get average ranks.
   EXPECT_NEAR(SpearmanCorrelation({1, 1, 2, 3}, {1, 2, 3, 4}), 0.9486833, 1e-6);
+}
+
+// The BDM comparison: zero against itself, positive against another
+// sample, the same figure for the same seed, and a different sequence set
+// for another seed or kind.
+TEST(CtmTableBuildTest, BdmAgreementIsAFixedFunctionOfItsSeed) {
+  BuildOptions o;
+  o.states = 4;
+  o.symbols = 3;
+  o.samples = 1 << 20;
+  o.max_length = 12;
+  o.threads = 2;
+  absl::StatusOr<CtmTable> one = BuildTable(o);
+  o.seed = 2;
+  absl::StatusOr<CtmTable> two = BuildTable(o);
+  ASSERT_TRUE(one.ok() && two.ok());
+  auto a = std::make_shared<const CtmTable>(*std::move(one));
+  auto b = std::make_shared<const CtmTable>(*std::move(two));
+  BdmConfig config;
+  auto agreement = [&](std::shared_ptr<const CtmTable> x, SequenceKind kind,
+                       uint64_t seed) {
+    absl::StatusOr<BdmAgreement> r =
+        CompareBdm(a, std::move(x), config, kind, 200, 300, seed);
+    EXPECT_TRUE(r.ok()) << r.status();
+    return *r;
+  };
+  const BdmAgreement self = agreement(a, SequenceKind::kStructured, 1);
+  EXPECT_EQ(self.mean_abs_diff, 0);
+  EXPECT_EQ(self.mean_a, self.mean_b);
+  const BdmAgreement other = agreement(b, SequenceKind::kStructured, 1);
+  EXPECT_GT(other.mean_abs_diff, 0);
+  EXPECT_GE(other.max_abs_diff, other.mean_abs_diff);
+  EXPECT_EQ(agreement(b, SequenceKind::kStructured, 1).mean_abs_diff,
+            other.mean_abs_diff);
+  EXPECT_NE(agreement(b, SequenceKind::kStructured, 2).mean_a, other.mean_a);
+  // Structured sequences are simpler than uniform ones.
+  EXPECT_LT(other.mean_a, agreement(b, SequenceKind::kUniform, 1).mean_a);
+  EXPECT_FALSE(
+      CompareBdm(a, b, config, SequenceKind::kUniform, 0, 300, 1).ok());
 }
 
 // Binary table from all (4,2) machines against the published (5,2) table.

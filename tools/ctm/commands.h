@@ -30,6 +30,9 @@ ABSL_DECLARE_FLAG(bool, mirror);
 ABSL_DECLARE_FLAG(bool, relabel);
 ABSL_DECLARE_FLAG(bool, filters);
 ABSL_DECLARE_FLAG(int, alphabet);
+ABSL_DECLARE_FLAG(int, bdm_sequences);
+ABSL_DECLARE_FLAG(int, bdm_length);
+ABSL_DECLARE_FLAG(uint64_t, bdm_seed);
 
 namespace kplan::ctm_tool {
 

@@ -54,6 +54,11 @@ ABSL_FLAG(bool, filters, true,
 ABSL_FLAG(int, alphabet, 0,
           "compare/info/convert: alphabet of TSV inputs (0: from the name)");
 
+ABSL_FLAG(int, bdm_sequences, 1000,
+          "compare: random sequences whose BDM the two tables give");
+ABSL_FLAG(int, bdm_length, 300, "compare: their lengths are 1..this");
+ABSL_FLAG(uint64_t, bdm_seed, 1, "compare: seed of the random sequences");
+
 int main(int argc, char** argv) {
   absl::SetProgramUsageMessage(
       "computes and inspects CTM tables.\n"

@@ -1,5 +1,7 @@
 // kplan-ctm compare / info / convert: work on table files.
+#include <algorithm>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -37,6 +39,21 @@ int RunCompare(const std::vector<std::string>& args) {
   if (!c.ok()) return Fail(c.status());
   std::printf("A = %s\nB = %s\n%s", args[0].c_str(), args[1].c_str(),
               ctm::FormatComparison(*c).c_str());
+  // BDM with the service's default decomposition where both tables have
+  // its block length, else with the longest block both have.
+  BdmConfig config;
+  config.block = std::min({config.block, a->max_length(), b->max_length()});
+  config.min_length = std::min(config.min_length, config.block);
+  auto ta = std::make_shared<const CtmTable>(*std::move(a));
+  auto tb = std::make_shared<const CtmTable>(*std::move(b));
+  for (ctm::SequenceKind kind :
+       {ctm::SequenceKind::kStructured, ctm::SequenceKind::kUniform}) {
+    absl::StatusOr<ctm::BdmAgreement> bdm = ctm::CompareBdm(
+        ta, tb, config, kind, absl::GetFlag(FLAGS_bdm_sequences),
+        absl::GetFlag(FLAGS_bdm_length), absl::GetFlag(FLAGS_bdm_seed));
+    if (!bdm.ok()) return Fail(bdm.status());
+    std::printf("%s", ctm::FormatBdmAgreement(*bdm).c_str());
+  }
   return 0;
 }
 
