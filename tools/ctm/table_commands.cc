@@ -75,6 +75,16 @@ int RunInfo(const std::vector<std::string>& args) {
       static_cast<unsigned long long>(p.halting),
       static_cast<unsigned long long>(p.step_limit),
       static_cast<unsigned long long>(p.seed), p.source.c_str());
+  if (!p.sample_ranges.empty()) {
+    std::printf("counts    kept (mergeable), outputs %s\n",
+                p.mirrored ? "also recorded mirrored" : "recorded as run");
+    for (const CtmSampleRange& r : p.sample_ranges) {
+      std::printf("sample    seed %llu: machines [%llu, %llu)\n",
+                  static_cast<unsigned long long>(r.seed),
+                  static_cast<unsigned long long>(r.begin),
+                  static_cast<unsigned long long>(r.end));
+    }
+  }
   std::printf(
       "length   classes   present  coverage   min_bits   max_bits  "
       "simplest\n");
