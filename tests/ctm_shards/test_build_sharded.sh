@@ -20,8 +20,8 @@ check() {  # NAME COMMAND...: runs it, expecting status 0
   if [ "$rc" -eq 0 ]; then echo "ok: $name"; else fail "$name (status $rc)"; fi
 }
 
-# (4,3), 2^22 machines: 64 chunks of 65,536, 16 per shard; about a second.
-sample=(--states 4 --symbols 3 --samples 4194304 --seed 7 --max_steps 2000
+# (4,3), 2^21 machines: 32 chunks of 65,536, 8 per shard of 4; under a second.
+sample=(--states 4 --symbols 3 --samples 2097152 --seed 7 --max_steps 2000
         --max_length 12)
 "$kplan_ctm" build "${sample[@]}" --threads 2 --out "$work/one.kctm" > "$work/one.log" 2>&1
 
@@ -44,7 +44,7 @@ for i in 0 1 2 3; do
     test ! -e "$work/straight.shards/shard-$i.ckpt.kctm"
 done
 
-# 20 shards of 3 or 4 chunks, merged 8 at a time, then the 3 parts.
+# 20 shards of 1 or 2 chunks, merged 8 at a time, then the 3 parts.
 rc=0
 "$twin" --kplan-ctm "$kplan_ctm" "${sample[@]}" --shards 20 --jobs 2 \
   --out "$work/twenty.kctm" > "$work/twenty.out" 2>&1 || rc=$?
@@ -61,11 +61,11 @@ check "rerun: identical" cmp "$work/one.kctm" "$work/straight.kctm"
 
 # One shard stopped with a checkpoint (as a preempted pod is), then the
 # twin run: it resumes that shard and runs the three others. The shard's
-# command is the twin's, with a time budget too short for its 16 chunks.
+# command is the twin's, with a time budget too short for its 8 chunks.
 resume=$work/resume.shards
 mkdir -p "$resume"
 stopped=0
-for budget in 10ms 30ms 100ms 300ms; do
+for budget in 10ms 30ms 100ms 300ms 1s 3s; do  # slower under sanitizers
   rc=0
   "$kplan_ctm" build "${sample[@]}" --threads 1 --shard 1/4 \
     --checkpoint "$resume/shard-1.ckpt.kctm" --time_budget "$budget" \

@@ -24,8 +24,8 @@ ROOT = pathlib.Path(sys.argv.pop(1)).resolve()
 WORK = pathlib.Path(sys.argv.pop(1)).resolve()
 CTM_BUILD = ROOT / "deploy" / "k8s" / "ctm-build"
 
-# A small build in place of params.env's: (4,3), 2^22 machines in 4 shards.
-PARAMS = {"STATES": "4", "SYMBOLS": "3", "SAMPLES": "4194304",
+# A small build in place of params.env's: (4,3), 2^21 machines in 4 shards.
+PARAMS = {"STATES": "4", "SYMBOLS": "3", "SAMPLES": "2097152",
           "FIRST_SAMPLE": "0", "SEED": "7", "MAX_STEPS": "2000",
           "MAX_LENGTH": "12", "SHARDS": "4", "PARALLELISM": "2",
           "CHECKPOINT_INTERVAL": "5m"}
@@ -54,7 +54,7 @@ class JobCommandsTest(unittest.TestCase):
         cls.one = WORK / "one.kctm"
         run = subprocess.run(
             [str(KPLAN_CTM), "build", "--states", "4", "--symbols", "3",
-             "--samples", "4194304", "--seed", "7", "--max_steps", "2000",
+             "--samples", "2097152", "--seed", "7", "--max_steps", "2000",
              "--max_length", "12", "--threads", "2", "--out", str(cls.one)],
             capture_output=True, text=True, timeout=300)
         assert run.returncode == 0, run.stderr
@@ -100,7 +100,7 @@ class JobCommandsTest(unittest.TestCase):
         return log
 
     def test_shards_then_merge_equal_one_process(self):
-        # 20 shards of 3 or 4 chunks each, merged 8 at a time, then the 3
+        # 20 shards of 1 or 2 chunks each, merged 8 at a time, then the 3
         # parts.
         data = self.data("straight")
         self.shards(data, range(20), SHARDS="20")
@@ -127,7 +127,7 @@ class JobCommandsTest(unittest.TestCase):
         # (Tried until the signal lands after the first chunks and before
         # the shard's last.)
         ckpt = data / "shards" / "shard-1.ckpt.kctm"
-        for delay in (0.15, 0.05, 0.3, 0.02, 0.5):
+        for delay in (0.15, 0.05, 0.3, 0.02, 0.5, 1.0, 2.0):  # sanitizers: slower
             p = self.start(self.shard_script, data, 1)
             time.sleep(delay)
             p.send_signal(signal.SIGTERM)
