@@ -114,6 +114,30 @@ int RunBuild(const std::vector<std::string>& args) {
   o.progress_interval = tty ? absl::Seconds(1) : absl::Seconds(30);
   o.progress = [tty](const ctm::BuildProgress& p) { PrintProgress(tty, p); };
 
+  // A rejected option is a usage error (2), so that a batch system does not
+  // retry it: checked here, before any work, the same way BuildCtm does.
+  if (!o.exhaustive) {
+    if (absl::StatusOr<CtmSampleRange> range = ctm::SampleRangeOf(o);
+        !range.ok()) {
+      std::fprintf(stderr, "%s\n", range.status().ToString().c_str());
+      return 2;
+    }
+  }
+  // An --out that already holds exactly this build (a rerun after the
+  // checkpoint was folded into it) is done.
+  if (!o.exhaustive && absl::EndsWith(out, kCtmBinaryExtension) &&
+      std::filesystem::exists(out)) {
+    absl::StatusOr<CtmCounts> done = LoadCtmCounts(out);
+    absl::StatusOr<CtmSampleRange> range = ctm::SampleRangeOf(o);
+    if (done.ok() && ctm::CheckResume(*done, o).ok() &&
+        done->provenance.sample_ranges[0].end == range->end) {
+      std::printf("%s already holds this build (machines [%llu, %llu))\n",
+                  out.c_str(), static_cast<unsigned long long>(range->begin),
+                  static_cast<unsigned long long>(range->end));
+      return 0;
+    }
+  }
+
   const std::string checkpoint = absl::GetFlag(FLAGS_checkpoint);
   std::optional<CtmCounts> resume;
   if (!checkpoint.empty()) {
@@ -125,8 +149,10 @@ int RunBuild(const std::vector<std::string>& args) {
       absl::StatusOr<CtmCounts> c = LoadCtmCounts(checkpoint);
       if (!c.ok()) return Fail(c.status());
       if (absl::Status s = ctm::CheckResume(*c, o); !s.ok()) {
-        return Fail(absl::Status(s.code(),
-                                 absl::StrCat(checkpoint, ": ", s.message())));
+        // Another build's checkpoint: retrying cannot help.
+        std::fprintf(stderr, "%s: %s\n", checkpoint.c_str(),
+                     s.ToString().c_str());
+        return 2;
       }
       const CtmSampleRange& done = c->provenance.sample_ranges[0];
       std::fprintf(stderr, "continuing from %s: machines [%llu, %llu) done\n",
@@ -150,7 +176,7 @@ int RunBuild(const std::vector<std::string>& args) {
   if (tty) std::fprintf(stderr, "\n");
   if (!r.ok()) {
     std::fprintf(stderr, "build failed: %s\n", r.status().ToString().c_str());
-    return 1;
+    return r.status().code() == absl::StatusCode::kInvalidArgument ? 2 : 1;
   }
   const CtmCounts counts = ctm::ToCtmCounts(r->counts, r->provenance);
   const uint64_t ran = r->counts.machines() -

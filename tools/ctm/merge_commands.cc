@@ -1,5 +1,6 @@
 // kplan-ctm merge / upgrade: work on counts files.
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,14 +42,25 @@ int RunMerge(const std::vector<std::string>& args) {
     std::fprintf(stderr, "usage: kplan-ctm merge A B ... --out C\n");
     return 2;
   }
-  std::vector<ctm::CountsPart> parts;
-  for (const std::string& path : args) {
-    absl::StatusOr<CtmCounts> c = LoadCtmCounts(path);
+  // One input at a time, so memory holds two tables whatever their number;
+  // each step checks the next input against everything merged so far.
+  std::optional<CtmCounts> merged;
+  std::string merged_name;
+  for (size_t k = 0; k < args.size(); ++k) {
+    absl::StatusOr<CtmCounts> c = LoadCtmCounts(args[k]);
     if (!c.ok()) return Fail(c.status());
-    parts.push_back({path, *std::move(c)});
+    std::vector<ctm::CountsPart> parts;
+    if (merged.has_value()) {
+      parts.push_back({merged_name, *std::move(merged)});
+    }
+    parts.push_back({args[k], *std::move(c)});
+    absl::StatusOr<CtmCounts> next = ctm::MergeCtmCounts(std::move(parts));
+    if (!next.ok()) return Fail(next.status());
+    merged = *std::move(next);
+    merged_name =
+        k == 0 ? args[0]
+               : absl::StrFormat("the merge of %s..%s", args[0], args[k]);
   }
-  absl::StatusOr<CtmCounts> merged = ctm::MergeCtmCounts(std::move(parts));
-  if (!merged.ok()) return Fail(merged.status());
   if (absl::Status s = WriteCtmCounts(*merged, out); !s.ok()) return Fail(s);
   PrintCounts(out, *merged);
   return 0;
