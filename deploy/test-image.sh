@@ -101,6 +101,10 @@ if [ "$served" -eq 0 ] || [ "$served" != "$shipped" ]; then
   cat "$work/server.log"
   exit 1
 fi
+# kplan-ctm (the table build Jobs' tool) runs in the image and reads a
+# shipped table.
+first=$(in_image sh -c 'ls /usr/local/share/kplan/ctm/*.kctm | head -1')
+in_image kplan-ctm info "$first" > /dev/null
 table=$(in_image kplan tables --server=127.0.0.1:"$port" | awk 'NR > 1 && $2 == 4 {print $1; exit}')
 if [ -n "$table" ]; then
   in_image kplan complexity --server=127.0.0.1:"$port" --table="$table" 000000000111111111
