@@ -233,6 +233,34 @@ TEST(SimulatorTest, FilteredSampledRunEqualsPlainRun) {
   }
 }
 
+// Sampler chunks with and without filters: same counts, fewer steps.
+TEST(SimulatorTest, FilteredChunksEqualPlainChunks) {
+  for (auto [n, m, steps] :
+       {std::tuple{3, 3, 300}, std::tuple{4, 4, 1000}, std::tuple{2, 5, 500}}) {
+    SCOPED_TRACE(::testing::Message() << "(" << n << "," << m << ")");
+    const MachineSpace space = *MachineSpace::Create(n, m);
+    Sampler filtered(space, {static_cast<uint64_t>(steps), 5, true, true});
+    Sampler plain(space, {static_cast<uint64_t>(steps), 5, true, false});
+    OutputCounts a = *OutputCounts::Create(m, 12);
+    OutputCounts b = *OutputCounts::Create(m, 12);
+    for (uint64_t chunk : {0, 7}) {
+      filtered.RunChunk(chunk, 8 * Sampler::kChunkSize - 99, a);
+      plain.RunChunk(chunk, 8 * Sampler::kChunkSize - 99, b);
+    }
+    EXPECT_LT(filtered.steps(), plain.steps());
+    EXPECT_EQ(a.machines(), b.machines());
+    EXPECT_EQ(a.halting_machines(), b.halting_machines());
+    EXPECT_EQ(a.halting_weight(), b.halting_weight());
+    EXPECT_EQ(a.too_long_weight(), b.too_long_weight());
+    for (int len = 1; len <= 12; ++len) {
+      for (uint32_t i = 0; i < a.index().Size(len); ++i) {
+        ASSERT_EQ(a.ClassCount(len, i), b.ClassCount(len, i))
+            << "class " << i << " of length " << len;
+      }
+    }
+  }
+}
+
 BuildOptions Sampled(int n, int m, uint64_t samples, uint64_t seed,
                      int threads) {
   BuildOptions o;
@@ -303,8 +331,7 @@ TEST(SampledTest, TimeBudgetGivesValidPrefix) {
   EXPECT_EQ(ran % Sampler::kChunkSize, 0u);
   EXPECT_EQ(partial->provenance.samples, ran);
   ASSERT_EQ(partial->provenance.sample_ranges.size(), 1u);
-  EXPECT_EQ(partial->provenance.sample_ranges[0],
-            (CtmSampleRange{9, 0, ran}));
+  EXPECT_EQ(partial->provenance.sample_ranges[0], (CtmSampleRange{9, 0, ran}));
   absl::StatusOr<BuildResult> full = BuildCtm(Sampled(4, 4, ran, 9, 1));
   ASSERT_TRUE(full.ok());
   ExpectSameCounts(partial->counts, full->counts);
@@ -340,6 +367,70 @@ TEST(SampledTest, RandomStreamIsPinned) {
   std::vector<uint32_t> draws;
   for (int i = 0; i < 5; ++i) draws.push_back(q.Below(36));
   EXPECT_EQ(draws, (std::vector<uint32_t>{7, 12, 19, 8, 9}));
+}
+
+// FNV-1a over every class count and the totals: one number that changes if
+// any count does.
+uint64_t CountsHash(const OutputCounts& c) {
+  uint64_t h = 0xCBF29CE484222325ULL;
+  auto mix = [&h](uint64_t v) {
+    for (int i = 0; i < 8; ++i) {
+      h ^= (v >> (8 * i)) & 0xFF;
+      h *= 0x100000001B3ULL;
+    }
+  };
+  mix(c.machines());
+  mix(c.halting_machines());
+  mix(c.halting_weight());
+  mix(c.too_long_weight());
+  for (int n = 1; n <= c.max_length(); ++n) {
+    for (uint32_t i = 0; i < c.index().Size(n); ++i) mix(c.ClassCount(n, i));
+  }
+  return h;
+}
+
+// Sampled counts are pinned to the values of the engine that built the
+// shipped tables: any change to the simulator, the filters or the order of
+// random draws that changes one count fails here.
+TEST(SampledTest, CountsArePinned) {
+  struct Case {
+    int n, m;
+    uint64_t step_limit, seed;
+    bool mirror, filters;
+    uint64_t first_chunk, chunks, samples;
+    uint64_t hash;
+  };
+  const uint64_t k = Sampler::kChunkSize;
+  const Case cases[] = {
+      {4, 4, 2000, 1, true, true, 0, 3, 1 << 30, 1513057116642673910u},
+      {4, 4, 2000, 1, true, false, 0, 1, 1 << 30, 6647920173236085013u},
+      {4, 5, 2000, 1, true, true, 0, 3, 1 << 30, 1932645825566357297u},
+      {4, 5, 2000, 1, true, false, 0, 1, 1 << 30, 7559783169227507454u},
+      {4, 5, 500, 77, false, true, 5, 2, 6 * k + 1234, 846134734824196247u},
+      {3, 3, 200, 9, true, true, 0, 4, 4 * k, 4146991187437392638u},
+      {3, 3, 200, 9, false, false, 2, 2, 3 * k + 5, 14150705372187551634u},
+      {2, 2, 6, 3, true, true, 0, 2, 2 * k, 2188688322291620245u},
+      {5, 2, 1000, 11, true, true, 0, 2, 2 * k, 16959632462044242835u},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(::testing::Message()
+                 << "(" << c.n << "," << c.m << ") limit " << c.step_limit
+                 << " seed " << c.seed << " filters " << c.filters);
+    const MachineSpace space = *MachineSpace::Create(c.n, c.m);
+    Sampler sampler(space, {c.step_limit, c.seed, c.mirror, c.filters});
+    OutputCounts counts = *OutputCounts::Create(c.m, 12);
+    for (uint64_t i = 0; i < c.chunks; ++i) {
+      sampler.RunChunk(c.first_chunk + i, c.samples, counts);
+    }
+    EXPECT_EQ(CountsHash(counts), c.hash);
+  }
+}
+
+// Exhaustive counts run the cycle detector on partial machines: pin them too.
+TEST(ExhaustiveTest, CountsArePinned) {
+  EXPECT_EQ(CountsHash(Build(3, 2).counts), 12437411001280953830u);
+  EXPECT_EQ(CountsHash(Build(2, 3).counts), 3912885560097733335u);
+  EXPECT_EQ(CountsHash(Build(2, 4).counts), 10055028271061329972u);
 }
 
 TEST(MachineSpaceTest, DecodeCoversEveryTransitionOnce) {
