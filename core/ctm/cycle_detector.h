@@ -22,41 +22,80 @@
 #include <cstdint>
 #include <vector>
 
+#include "absl/base/attributes.h"
+#include "absl/base/optimization.h"
 #include "core/complexity/symbols.h"
 
 namespace kplan::ctm {
 
 class CycleDetector {
  public:
+  // The state every step touches. A caller running its own step loop keeps
+  // a copy in locals (stores to the tape may alias members, which would
+  // keep them in memory) and calls Event() only for the steps that need it.
+  struct Hot {
+    int64_t reach_left = 0, reach_right = 0;  // head range since a record
+    int64_t cycle_pos = -1;                   // head at the cycle snapshot
+    uint64_t cycle_step = 0;                  // step count of the next one
+  };
+
   // Starts a stretch at step count `steps` with the head at `pos`.
   void Begin(uint64_t steps, int64_t pos) {
     begin_ = steps;
-    reach_left_ = reach_right_ = pos;
+    hot_.reach_left = hot_.reach_right = pos;
     right_.valid = left_.valid = false;
     right_.next = left_.next = 8;
     cycle_next_ = 16;
-    cycle_pos_ = -1;
+    hot_.cycle_pos = -1;
+    hot_.cycle_step = begin_ + cycle_next_;
   }
+
+  const Hot& hot() const { return hot_; }
 
   // Call after each step that moved the head to `pos` in state row `row`;
   // [lo, hi] is the visited segment, `edge` is +1 / -1 if pos is a fresh
   // cell past the right / left edge, else 0. True: the run never halts.
   bool Check(const Symbol* tape, int64_t pos, uint32_t row, int64_t lo,
              int64_t hi, uint64_t steps, int edge) {
-    reach_left_ = std::min(reach_left_, pos);
-    reach_right_ = std::max(reach_right_, pos);
-    const uint64_t local = steps - begin_;
+    Step(hot_, pos);
+    if (ABSL_PREDICT_TRUE(!NeedsEvent(hot_, pos, steps, edge))) return false;
+    return CheckEvent(tape, pos, row, lo, hi, steps - begin_, edge);
+  }
+
+  // Check() split for a caller's own loop over a copy `hot` of hot(): after
+  // each step call Step(), and Event() if NeedsEvent(); both as Check().
+  static void Step(Hot& hot, int64_t pos) {
+    hot.reach_left = std::min(hot.reach_left, pos);
+    hot.reach_right = std::max(hot.reach_right, pos);
+  }
+  static bool NeedsEvent(const Hot& hot, int64_t pos, uint64_t steps,
+                         int edge) {
+    return edge != 0 || pos == hot.cycle_pos || steps == hot.cycle_step;
+  }
+  bool Event(Hot& hot, const Symbol* tape, int64_t pos, uint32_t row,
+             int64_t lo, int64_t hi, uint64_t steps, int edge) {
+    hot_ = hot;
+    const bool never_halts =
+        CheckEvent(tape, pos, row, lo, hi, steps - begin_, edge);
+    hot = hot_;
+    return never_halts;
+  }
+
+ private:
+  ABSL_ATTRIBUTE_NOINLINE bool CheckEvent(const Symbol* tape, int64_t pos,
+                                          uint32_t row, int64_t lo, int64_t hi,
+                                          uint64_t local, int edge) {
     if (edge > 0) {
-      if (Translated(right_, 1, tape, pos, row, reach_left_, lo, local)) {
+      if (Translated(right_, 1, tape, pos, row, hot_.reach_left, lo, local)) {
         return true;
       }
-      if (right_.valid && right_.pos == pos) reach_left_ = pos;
+      if (right_.valid && right_.pos == pos) hot_.reach_left = pos;
     } else if (edge < 0) {
-      if (Translated(left_, -1, tape, pos, row, reach_right_, hi, local)) {
+      if (Translated(left_, -1, tape, pos, row, hot_.reach_right, hi, local)) {
         return true;
       }
-      if (left_.valid && left_.pos == pos) reach_right_ = pos;
-    } else if (pos == cycle_pos_ && row == cycle_row_ && lo == cycle_lo_ &&
+      if (left_.valid && left_.pos == pos) hot_.reach_right = pos;
+    } else if (pos == hot_.cycle_pos && row == cycle_row_ && lo == cycle_lo_ &&
                hi == cycle_hi_ &&
                std::equal(cycle_cells_.begin(), cycle_cells_.end(),
                           tape + lo)) {
@@ -64,7 +103,8 @@ class CycleDetector {
     }
     if (local == cycle_next_) {
       cycle_next_ *= 2;
-      cycle_pos_ = pos;
+      hot_.cycle_step = begin_ + cycle_next_;
+      hot_.cycle_pos = pos;
       cycle_row_ = row;
       cycle_lo_ = lo;
       cycle_hi_ = hi;
@@ -73,7 +113,6 @@ class CycleDetector {
     return false;
   }
 
- private:
   // Snapshot at a record (head on a fresh cell past one edge).
   struct Record {
     bool valid = false;
@@ -113,10 +152,10 @@ class CycleDetector {
   }
 
   uint64_t begin_ = 0;
-  int64_t reach_left_ = 0, reach_right_ = 0;
+  Hot hot_;
   Record right_, left_;
-  uint64_t cycle_next_ = 0;
-  int64_t cycle_pos_ = -1, cycle_lo_ = 0, cycle_hi_ = 0;
+  uint64_t cycle_next_ = 0;  // local step count of the next cycle snapshot
+  int64_t cycle_lo_ = 0, cycle_hi_ = 0;
   uint32_t cycle_row_ = 0;
   std::vector<Symbol> cycle_cells_;
 };

@@ -48,6 +48,11 @@ class Sampler {
   uint64_t steps() const { return simulator_.total_steps(); }
 
  private:
+  // Draws and runs the first `count` machines of chunk `chunk`; returns how
+  // many halted. kEntries is space_.entries(), or 0 to read it at run time.
+  template <int kEntries>
+  uint64_t RunMachines(uint64_t chunk, uint64_t count, OutputCounts& counts);
+
   MachineSpace space_;
   Options options_;
   Simulator simulator_;
