@@ -63,7 +63,7 @@ double MsSince(Clock::time_point start) {
 }
 
 // The COPS request every stream repeats: --spec and the planning flags, with
-// the default eval1(10), four moves, table ctm-b4-d12, k = 30.
+// the default eval1(10), four moves, table kplan-b4-d12, k = 30.
 absl::StatusOr<v1::CopsRequest> BuildCops() {
   v1::CopsRequest request;
   if (absl::Status s = LoadSpec(&request); !s.ok()) return s;
@@ -81,7 +81,7 @@ absl::StatusOr<v1::CopsRequest> BuildCops() {
     return s;
   }
   if (request.estimator().table().empty()) {
-    request.mutable_estimator()->set_table("ctm-b4-d12");
+    request.mutable_estimator()->set_table("kplan-b4-d12");
   }
   if (absl::Status s = ApplyBudgetFlags(request.mutable_budget()); !s.ok()) {
     return s;

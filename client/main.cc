@@ -3,7 +3,7 @@
 //   kplan complexity [--table NAME] [--partition P] [--block N] ... SEQ...
 //   kplan tables
 //   kplan health
-//   kplan cops --preset eval1 --grid 10 --table ctm-b5-d12 [--mode exact]
+//   kplan cops --preset eval1 --grid 10 --table kplan-b5-d12 [--mode exact]
 //   kplan loadtest --streams 64 --unary_rate 1000 --duration 60s
 #include <algorithm>
 #include <cstdio>

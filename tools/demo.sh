@@ -11,11 +11,11 @@ cd "$(dirname "$0")/.."
 server_flags=(--host=127.0.0.1 --port=0 --metrics_port=0 --log_level=warn)
 table=""
 actions=4
-if [ -f data/ctm/ctm-b5-d12.kctm ]; then
-  table="ctm-b5-d12"  # the paper's setting: 5 actions, 5-symbol table
+if [ -f data/ctm/kplan-b5-d12.kctm ]; then
+  table="kplan-b5-d12"  # the paper's setting: 5 actions, 5-symbol table
   actions=5
-elif [ -f data/ctm/ctm-b4-d12.kctm ]; then
-  table="ctm-b4-d12"
+elif [ -f data/ctm/kplan-b4-d12.kctm ]; then
+  table="kplan-b4-d12"
 elif [ -f ../shared/ctm/ctm-b4-d12.tsv ]; then
   echo "demo: data/ctm/ has no tables yet; using the published tables in ../shared/ctm/"
   server_flags+=(--ctm_dir=../shared/ctm)

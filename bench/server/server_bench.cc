@@ -22,8 +22,8 @@ namespace {
 // The project's alphabet-4 table when it is built, else a synthetic one of
 // the same shape; named "b4" either way.
 std::shared_ptr<const CtmTable> Alphabet4Table() {
-  auto loaded =
-      LoadCtmTable(std::string(KPLAN_SOURCE_DIR) + "/data/ctm/ctm-b4-d12.kctm");
+  auto loaded = LoadCtmTable(std::string(KPLAN_SOURCE_DIR) +
+                             "/data/ctm/kplan-b4-d12.kctm");
   std::shared_ptr<const CtmTable> table =
       loaded.ok() ? std::make_shared<const CtmTable>(*std::move(loaded))
                   : testing::MakeTestTable(4, 12, 4);

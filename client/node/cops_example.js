@@ -3,7 +3,7 @@
 // from a kplan-server and prints each solution as it arrives.
 //
 //   npx kplan-cops-example --server=127.0.0.1:50051 [--size=10] [--actions=4]
-//       [--table=ctm-b4-d12] [--k=10] [--mode=paper|exact] [--timeout=60]
+//       [--table=kplan-b4-d12] [--k=10] [--mode=paper|exact] [--timeout=60]
 //       [--max_nodes=N] [--tls_ca_file=CA.pem [--tls_cert_file=C.pem
 //       --tls_key_file=K.pem] [--tls_server_name=NAME]]
 //
@@ -31,7 +31,7 @@ async function main() {
         server: { type: 'string', default: '127.0.0.1:50051' },
         size: { type: 'string', default: '10' },
         actions: { type: 'string', default: '4' },
-        table: { type: 'string', default: 'ctm-b4-d12' },
+        table: { type: 'string', default: 'kplan-b4-d12' },
         k: { type: 'string', default: '10' },
         mode: { type: 'string', default: 'paper' },
         timeout: { type: 'string', default: '60' },

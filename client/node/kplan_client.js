@@ -8,7 +8,7 @@
 //   const { connect, eval1Room, copsRequest } = require('kplan-client');
 //   const client = connect('127.0.0.1:50051');
 //   // over TLS: connect('kplan.example.org:50051', { caFile: 'ca.crt' })
-//   const call = client.cops(copsRequest(eval1Room(10, 4), 'ctm-b4-d12', { k: 5 }));
+//   const call = client.cops(copsRequest(eval1Room(10, 4), 'kplan-b4-d12', { k: 5 }));
 //   for await (const event of call) { ... }   // event.solution | .progress | .summary
 //   call.cancel();                            // the server stops the search
 //

@@ -143,7 +143,7 @@ class Reader {
   size_t pos_ = 0;
 };
 
-// "ctm-b4-d12" -> 4; 0 if the name has no "b<digit>" part.
+// "kplan-b4-d12" or "ctm-b4-d12" -> 4; 0 if the name has no "b<digit>" part.
 int AlphabetFromName(absl::string_view name) {
   for (absl::string_view part : absl::StrSplit(name, absl::ByAnyChar("-_."))) {
     if (part.size() == 2 && part[0] == 'b' && part[1] >= '2' &&

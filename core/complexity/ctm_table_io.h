@@ -29,7 +29,7 @@ namespace kplan {
 inline constexpr absl::string_view kCtmBinaryExtension = ".kctm";
 
 // Table name for a file: its base name without extension
-// ("data/ctm/ctm-b5-d12.kctm" -> "ctm-b5-d12").
+// ("data/ctm/kplan-b5-d12.kctm" -> "kplan-b5-d12").
 std::string CtmTableNameFromPath(absl::string_view path);
 
 // alphabet == 0: infer it (see above). Errors name the file and line.

@@ -32,7 +32,7 @@ std::string Quote(absl::string_view s, size_t max_bytes = kQuotePrefixBytes);
 
 // For `key=value` log fields: `s` itself when it is non-empty, at most
 // `max_bytes` long and made only of [A-Za-z0-9] and "-_.:/+@%[]", otherwise
-// Quote(s, max_bytes). "ctm-b4-d12" stays bare; "a b", "x\ny" and "" are
+// Quote(s, max_bytes). "kplan-b4-d12" stays bare; "a b", "x\ny" and "" are
 // quoted, so a value can neither split into two fields nor into two lines.
 std::string QuoteIfNeeded(absl::string_view s,
                           size_t max_bytes = kQuotePrefixBytes);

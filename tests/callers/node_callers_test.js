@@ -294,7 +294,7 @@ async function startServerWithAlphabet4Table() {
     }
     const server = await ServerProcess.start(args.server, dir);
     const client = new kc.PlannerClient(server.address);
-    const table = kc.pickTable(await client.listTables(), 4, 'ctm-b4-d12');
+    const table = kc.pickTable(await client.listTables(), 4, 'kplan-b4-d12');
     client.close();
     if (table) return { server, table };
     await server.stop();
@@ -540,7 +540,7 @@ test('packing without the protos fails clearly', async () => {
 // would then compile.
 const TS_WRONG = [
   "import { copsRequest, eval1Room, connect, v1 } from 'kplan-client';",
-  "copsRequest(eval1Room(10, 4), 'ctm-b4-d12', { mode: 'fast' });",
+  "copsRequest(eval1Room(10, 4), 'kplan-b4-d12', { mode: 'fast' });",
   "const reason: v1.StopReason__Output = 'STOP_REASON_SOMETIMES';",
   'const nodes: string = ({} as v1.Progress__Output).nodesExpanded;',
   "connect('127.0.0.1:1').listTables().then((t) => t[0].alphabett);",

@@ -211,7 +211,7 @@ def start_server_with_alphabet4_table():
         server = ServerProcess(ARGS.server, ctm_dir)
         with kplan_client.PlannerClient(server.address) as client:
             table = kplan_client.pick_table(client.list_tables(), 4,
-                                            preferred="ctm-b4-d12")
+                                            preferred="kplan-b4-d12")
         if table:
             return server, table
         server.stop()

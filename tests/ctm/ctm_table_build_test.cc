@@ -136,7 +136,7 @@ TEST(CtmTableBuildTest, BinaryAgreesWithPublishedTable) {
   absl::StatusOr<CtmTable> theirs = LoadCtmTable(published, 2);
   ASSERT_TRUE(theirs.ok()) << theirs.status();
   const std::string shipped =
-      std::string(KPLAN_SOURCE_DIR) + "/data/ctm/ctm-b2-d12.kctm";
+      std::string(KPLAN_SOURCE_DIR) + "/data/ctm/kplan-b2-d12.kctm";
   absl::StatusOr<CtmTable> ours = std::filesystem::exists(shipped)
                                       ? LoadCtmTable(shipped)
                                       : absl::StatusOr<CtmTable>();
@@ -161,7 +161,7 @@ TEST(CtmTableBuildTest, BinaryAgreesWithPublishedTable) {
 TEST(CtmTableBuildTest, FourSymbolsAgreeWithPublishedTable) {
   const std::string published = SharedDir() + "/ctm/ctm-b4-d12.tsv";
   const std::string shipped =
-      std::string(KPLAN_SOURCE_DIR) + "/data/ctm/ctm-b4-d12.kctm";
+      std::string(KPLAN_SOURCE_DIR) + "/data/ctm/kplan-b4-d12.kctm";
   if (!std::filesystem::exists(published)) {
     GTEST_SKIP() << published << " is absent; set KPLAN_SHARED_DIR to compare";
   }
@@ -201,6 +201,9 @@ TEST(CtmTableBuildTest, ShippedTablesHaveConstantStringsSimplest) {
       SCOPED_TRACE(entry.path().string());
       absl::StatusOr<CtmTable> t = LoadCtmTable(entry.path().string());
       ASSERT_TRUE(t.ok()) << t.status();
+      // The project's names (kplan-bN-dM), never a published one
+      // (ctm-bN-dM): a published table loads beside it.
+      EXPECT_EQ(t->name().rfind("kplan-b", 0), 0u) << t->name();
       EXPECT_EQ(t->provenance().symbols, t->alphabet());
       ExpectConstantSimplest(*t, t->max_length());
       ++tables;

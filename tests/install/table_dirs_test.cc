@@ -104,7 +104,7 @@ TEST_F(FirstTableDirTest, HasTableFileSeesKctmAndTsvFilesOnly) {
   std::filesystem::create_directories(other / "folder.kctm");
   EXPECT_FALSE(HasTableFile(other));
   EXPECT_FALSE(HasTableFile(root_ / "missing"));
-  Touch(Dir("kctm") / "ctm-b2-d12.kctm");
+  Touch(Dir("kctm") / "kplan-b2-d12.kctm");
   EXPECT_TRUE(HasTableFile(root_ / "kctm"));
   Touch(Dir("tsv") / "published.tsv");
   EXPECT_TRUE(HasTableFile(root_ / "tsv"));

@@ -24,7 +24,7 @@ sys.path.insert(0, os.path.join(REPO, "tools", "reproduce"))
 
 from kplan_reproduce import analysis as A  # noqa: E402
 from kplan_reproduce import claims as C  # noqa: E402
-from kplan_reproduce import collect, render, svg  # noqa: E402
+from kplan_reproduce import collect, paper, render, svg  # noqa: E402
 from kplan_reproduce import messages as M  # noqa: E402
 
 FIXTURE = os.path.join(HERE, "fixtures", "small-room")
@@ -137,9 +137,16 @@ class ParsingTest(unittest.TestCase):
 
     def test_tables(self):
         tables = A.Results(fixture()).tables()
-        self.assertEqual(tables["ctm-b5-d12"].alphabet, 5)
-        self.assertIsInstance(tables["ctm-b5-d12"].rows, int)
-        self.assertGreater(tables["ctm-b5-d12"].rows, 0)
+        self.assertEqual(tables["kplan-b5-d12"].alphabet, 5)
+        self.assertIsInstance(tables["kplan-b5-d12"].rows, int)
+        self.assertGreater(tables["kplan-b5-d12"].rows, 0)
+        # The project's 4-symbol table and the published one, each under
+        # its own name; the settings name the tables the server lists.
+        self.assertEqual(tables["kplan-b4-d12"].method, "sampled")
+        self.assertEqual(tables["ctm-b4-d12"].method, "published")
+        for key, table, actions, _ in paper.SETTINGS:
+            self.assertIn(table, tables, key)
+            self.assertEqual(tables[table].alphabet, actions, key)
 
     def test_results_file_round_trip(self):
         data = fixture()

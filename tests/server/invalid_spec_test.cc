@@ -279,9 +279,9 @@ std::vector<Case> Catalogue() {
        {"automaton.grid.preset: unknown value 42"}},
       {"unknown table",
        Rpc::kCops,
-       [](C& c, P&, S&) { c.mutable_estimator()->set_table("ctm-b7-d99"); },
+       [](C& c, P&, S&) { c.mutable_estimator()->set_table("kplan-b7-d99"); },
        kInvalid,
-       {"estimator.table", "ctm-b7-d99"}},
+       {"estimator.table", "kplan-b7-d99"}},
       {"table alphabet below the action count",
        Rpc::kCops,
        [](C& c, P&, S&) {

@@ -41,7 +41,7 @@ TEST(QuoteTest, KeepsAPrefixAndTheLength) {
 }
 
 TEST(QuoteTest, QuoteIfNeededLeavesPlainTokensBare) {
-  EXPECT_EQ(QuoteIfNeeded("ctm-b4-d12"), "ctm-b4-d12");
+  EXPECT_EQ(QuoteIfNeeded("kplan-b4-d12"), "kplan-b4-d12");
   EXPECT_EQ(QuoteIfNeeded("ipv4:127.0.0.1:5000"), "ipv4:127.0.0.1:5000");
   EXPECT_EQ(QuoteIfNeeded("ipv6:[::1]:5000"), "ipv6:[::1]:5000");
   EXPECT_EQ(QuoteIfNeeded("1e-05"), "1e-05");

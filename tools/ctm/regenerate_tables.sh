@@ -7,7 +7,7 @@
 #   tools/ctm/regenerate_tables.sh [KPLAN_CTM [OUT_DIR [TABLE...]]]
 #
 # KPLAN_CTM defaults to build/bin/kplan-ctm, OUT_DIR to data/ctm; TABLE names
-# (e.g. ctm-b4-d12) restrict the run to those tables.
+# (e.g. kplan-b4-d12) restrict the run to those tables.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
 ctm="${1:-$root/build/bin/kplan-ctm}"
@@ -17,14 +17,14 @@ mkdir -p "$out"
 
 # name | arguments of kplan-ctm build
 TABLES=(
-  "ctm-b2-d12|--states 5 --symbols 2 --exhaustive --max_steps 500 --max_length 12"
-  "ctm-b3-d12|--states 4 --symbols 3 --samples 2982739968 --seed 1 --max_steps 2000 --max_length 12"
-  "ctm-b4-d12|--states 4 --symbols 4 --samples 5563482112 --seed 1 --max_steps 2000 --max_length 12"
-  "ctm-b5-d12|--states 4 --symbols 5 --samples 13051297792 --seed 1 --max_steps 2000 --max_length 12"
-  "ctm-b6-d11|--states 4 --symbols 6 --samples 2331705344 --seed 1 --max_steps 2000 --max_length 11"
-  "ctm-b7-d11|--states 4 --symbols 7 --samples 2234908672 --seed 1 --max_steps 2000 --max_length 11"
-  "ctm-b8-d11|--states 4 --symbols 8 --samples 2162819072 --seed 1 --max_steps 2000 --max_length 11"
-  "ctm-b9-d11|--states 4 --symbols 9 --samples 1994457088 --seed 1 --max_steps 2000 --max_length 11"
+  "kplan-b2-d12|--states 5 --symbols 2 --exhaustive --max_steps 500 --max_length 12"
+  "kplan-b3-d12|--states 4 --symbols 3 --samples 2982739968 --seed 1 --max_steps 2000 --max_length 12"
+  "kplan-b4-d12|--states 4 --symbols 4 --samples 5563482112 --seed 1 --max_steps 2000 --max_length 12"
+  "kplan-b5-d12|--states 4 --symbols 5 --samples 13051297792 --seed 1 --max_steps 2000 --max_length 12"
+  "kplan-b6-d11|--states 4 --symbols 6 --samples 2331705344 --seed 1 --max_steps 2000 --max_length 11"
+  "kplan-b7-d11|--states 4 --symbols 7 --samples 2234908672 --seed 1 --max_steps 2000 --max_length 11"
+  "kplan-b8-d11|--states 4 --symbols 8 --samples 2162819072 --seed 1 --max_steps 2000 --max_length 11"
+  "kplan-b9-d11|--states 4 --symbols 9 --samples 1994457088 --seed 1 --max_steps 2000 --max_length 11"
 )
 
 for entry in "${TABLES[@]}"; do

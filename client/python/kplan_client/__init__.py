@@ -7,7 +7,7 @@ from the API's .proto files as it builds; see README.md), then:
 
     with kplan_client.connect("127.0.0.1:50051") as client:
         stream = client.cops(automaton=kplan_client.eval1_room(10, actions=4),
-                             table="ctm-b4-d12", k=5, timeout=60)
+                             table="kplan-b4-d12", k=5, timeout=60)
         for event in stream:            # event.kind: "solution", "progress",
             ...                         # "summary" (last); event.message
         stream.cancel()                 # from any thread, at any time
@@ -291,7 +291,7 @@ class PlannerClient:
         (seconds) is its deadline. `request` is a CopsRequest, or a dict in
         the protobuf JSON mapping ({"automaton": ..., "estimator": ...});
         without it, the keyword arguments of cops_request build one:
-        client.cops(automaton=eval1_room(10), table="ctm-b4-d12", k=5)."""
+        client.cops(automaton=eval1_room(10), table="kplan-b4-d12", k=5)."""
         if request is None:
             request = cops_request(**kwargs)
         elif kwargs:

@@ -29,7 +29,7 @@ def main(argv=None):
                         help="room size n of the EVAL1 preset (n x n)")
     parser.add_argument("--actions", type=int, default=4,
                         choices=(4, 5, 8, 9), help="moves of the robot")
-    parser.add_argument("--table", default="ctm-b4-d12",
+    parser.add_argument("--table", default="kplan-b4-d12",
                         help="CTM table; its alphabet must match --actions")
     parser.add_argument("--k", type=int, default=10,
                         help="sequences to ask for")

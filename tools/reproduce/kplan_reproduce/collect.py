@@ -105,19 +105,14 @@ class Collector:
 
     # ----------------------------------------------------------- server --
     def discover_tables(self):
+        # The published table keeps its name, ctm-b4-d12: the project's own
+        # are kplan-bN-dM, so it loads beside them as it is.
         src = os.path.join(self.shared, "ctm", "ctm-b4-d12.tsv") \
             if self.shared else ""
         self.published = self.published_src = None
         if src and os.path.exists(src):
-            tdir = os.path.join(self.work, "tables")
-            os.makedirs(tdir, exist_ok=True)
-            link = os.path.join(tdir, "published-b4-d12.tsv")
-            if os.path.lexists(link):
-                os.remove(link)
-            os.symlink(os.path.abspath(src), link)
-            self.published = link
-            self.published_src = os.path.relpath(os.path.abspath(src),
-                                                 self.repo)
+            self.published = os.path.abspath(src)
+            self.published_src = os.path.relpath(self.published, self.repo)
 
     def start_server(self):
         # Port 0: a free port, printed; no metrics listener (its fixed
@@ -129,7 +124,7 @@ class Collector:
         shown = [self.show(cmd[0]), cmd[1], cmd[2], cmd[3],
                  "--ctm_dir=" + self.show(self.ctm_dir)]
         if self.published:
-            shown.append("--ctm_tables=" + self.show(self.published))
+            shown.append("--ctm_tables=" + self.published_src)
         self.server_log = os.path.join(self.work, "server.log")
         log = open(self.server_log, "w")
         self.server_proc = subprocess.Popen(

@@ -42,12 +42,11 @@ CLASS_CHUNK = 10000
 
 # Table settings, in order of preference: key, table name, actions, label.
 SETTINGS = [
-    ("b5", "ctm-b5-d12", 5, "project's 5-symbol table `ctm-b5-d12`, 5 actions "
-                            "(the paper's setting)"),
-    ("pub4", "published-b4-d12", 4, "published 4-symbol table "
-                                    "(`ctm-b4-d12.tsv`, served as "
-                                    "`published-b4-d12`), 4 actions"),
-    ("own4", "ctm-b4-d12", 4, "project's 4-symbol table `ctm-b4-d12`, "
+    ("b5", "kplan-b5-d12", 5, "project's 5-symbol table `kplan-b5-d12`, "
+                              "5 actions (the paper's setting)"),
+    ("pub4", "ctm-b4-d12", 4, "published 4-symbol table `ctm-b4-d12`, "
                               "4 actions"),
+    ("own4", "kplan-b4-d12", 4, "project's 4-symbol table `kplan-b4-d12`, "
+                                "4 actions"),
 ]
 SCAP_KEYS = ("b5", "pub4")

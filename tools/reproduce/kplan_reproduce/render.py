@@ -128,19 +128,19 @@ class Renderer:
         self.w("")
         keys = [s["key"] for s in self.R.settings]
         if d.get("published_src"):
-            self.w("The published 4-symbol table is passed to the server as a "
-                   "symlink `$WORK/tables/published-b4-d12.tsv` → `%s`, so "
-                   "its name does not collide with the project's own "
-                   "`ctm-b4-d12`." % d["published_src"], "")
+            self.w("The published 4-symbol table `%s` is passed to the "
+                   "server as it is (`--ctm_tables`) and served under its "
+                   "published name `ctm-b4-d12`, beside the project's own "
+                   "`kplan-b4-d12`." % d["published_src"], "")
         else:
             self.w("The published tables (`../shared/ctm/`) are not present; "
                    "the runs with the published 4-symbol table were "
                    "skipped.", "")
         if "b5" not in keys:
-            self.w("**The project's 5-symbol table `ctm-b5-d12` is not "
+            self.w("**The project's 5-symbol table `kplan-b5-d12` is not "
                    "served**, so the paper's own setting (5 actions, 5-symbol "
                    "table) could not be run.", "")
-            self.notes.append("`ctm-b5-d12` absent: the 5-action runs were "
+            self.notes.append("`kplan-b5-d12` absent: the 5-action runs were "
                               "skipped.")
         self.w("Runs (the same everywhere): estimator BDM with the "
                "`recursive` partition, block 12, min length 2 "
