@@ -12,6 +12,12 @@
 #include "core/util/quote.h"
 
 namespace kplan {
+namespace {
+
+// File paths in messages are shown whole (the file name is at the end).
+constexpr size_t kMaxPathBytes = 4096;
+
+}  // namespace
 
 absl::Status CtmTableSet::AddDirectory(const std::string& dir) {
   std::error_code ec;
@@ -37,15 +43,33 @@ absl::Status CtmTableSet::AddDirectory(const std::string& dir) {
 absl::Status CtmTableSet::AddFile(const std::string& path) {
   absl::StatusOr<CtmTable> table = LoadCtmTable(path);
   if (!table.ok()) return table.status();
-  return Add(std::make_shared<const CtmTable>(*std::move(table)));
+  return Add(std::make_shared<const CtmTable>(*std::move(table)), path);
 }
 
 absl::Status CtmTableSet::Add(std::shared_ptr<const CtmTable> table) {
+  return Add(std::move(table), "");
+}
+
+absl::Status CtmTableSet::Add(std::shared_ptr<const CtmTable> table,
+                              const std::string& path) {
   const std::string name = table->name();
   if (!tables_.emplace(name, std::move(table)).second) {
-    return absl::AlreadyExistsError(
-        absl::StrCat("a CTM table named ", Quote(name), " is already loaded"));
+    // A table is named after its file: say which two files collide.
+    const auto first = files_.find(name);
+    std::string message =
+        absl::StrCat("a CTM table named ", Quote(name), " is already loaded");
+    if (first != files_.end()) {
+      absl::StrAppend(&message, " from ", Quote(first->second, kMaxPathBytes));
+    }
+    if (!path.empty()) {
+      absl::StrAppend(&message, "; ", Quote(path, kMaxPathBytes),
+                      " has the same name");
+    }
+    absl::StrAppend(&message,
+                    " (a table is named after its file: rename one of them)");
+    return absl::AlreadyExistsError(message);
   }
+  if (!path.empty()) files_.emplace(name, path);
   return absl::OkStatus();
 }
 

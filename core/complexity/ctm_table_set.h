@@ -21,7 +21,8 @@ class CtmTableSet {
   // Loads every *.kctm and *.tsv file of `dir` (not recursive), in name
   // order. NOT_FOUND if the directory does not exist.
   absl::Status AddDirectory(const std::string& dir);
-  // Loads one file; ALREADY_EXISTS if a table of the same name is loaded.
+  // Loads one file; ALREADY_EXISTS if a table of the same name is loaded
+  // (the message names both files).
   absl::Status AddFile(const std::string& path);
   absl::Status Add(std::shared_ptr<const CtmTable> table);
 
@@ -35,7 +36,13 @@ class CtmTableSet {
   size_t size() const { return tables_.size(); }
 
  private:
+  // `path`: the file the table came from, empty if none.
+  absl::Status Add(std::shared_ptr<const CtmTable> table,
+                   const std::string& path);
+
   std::map<std::string, std::shared_ptr<const CtmTable>> tables_;
+  // Name -> the file it was loaded from, for tables loaded from a file.
+  std::map<std::string, std::string> files_;
 };
 
 }  // namespace kplan

@@ -8,6 +8,7 @@
 
 #include "core/complexity/ctm_table_io.h"
 #include "core/complexity/ctm_table_set.h"
+#include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "support/test_tables.h"
 
@@ -158,8 +159,20 @@ TEST(CtmTableTest, FilesAndTableSet) {
   ASSERT_NE(set.Find("alpha-b3"), nullptr);
   EXPECT_EQ(set.Find("alpha-b3")->rows(), table->rows());
   EXPECT_EQ(set.Find("nope"), nullptr);
-  EXPECT_EQ(set.AddFile((dir / "alpha-b3.kctm").string()).code(),
-            absl::StatusCode::kAlreadyExists);
+  // Two files of one name: the message names both.
+  std::filesystem::create_directories(dir / "other");
+  ASSERT_TRUE(
+      WriteCtmTable(*table, (dir / "other" / "alpha-b3.tsv").string()).ok());
+  const absl::Status twice =
+      set.AddFile((dir / "other" / "alpha-b3.tsv").string());
+  EXPECT_EQ(twice.code(), absl::StatusCode::kAlreadyExists);
+  EXPECT_THAT(
+      std::string(twice.message()),
+      ::testing::AllOf(
+          ::testing::HasSubstr("\"alpha-b3\" is already loaded"),
+          ::testing::HasSubstr((dir / "alpha-b3.kctm").string()),
+          ::testing::HasSubstr((dir / "other" / "alpha-b3.tsv").string())));
+  EXPECT_EQ(set.size(), 2u);
   EXPECT_EQ(CtmTableSet().AddDirectory((dir / "missing").string()).code(),
             absl::StatusCode::kNotFound);
   std::filesystem::remove_all(dir);

@@ -9,12 +9,14 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <utility>
 
 #include "absl/status/status.h"
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/synchronization/notification.h"
 #include "absl/time/clock.h"
@@ -115,6 +117,68 @@ TEST(ServerLifecycleTest, BadTableFileFailsStartupWithTheReason) {
   ASSERT_FALSE(started.ok());
   EXPECT_THAT(std::string(started.status().message()),
               ::testing::HasSubstr("not normalized"));
+}
+
+// Writes a small table in the published TSV format (the format
+// tools/ctm/import_pybdm.py writes) to `path`: alphabet 4 from the name,
+// lengths 1 and 2.
+void WritePublishedTsv(const std::string& path) {
+  std::ofstream out(path);
+  out << "# ctm-b4-d12: CTM values (bits) of normalized strings, published\n"
+      << "0\t3.5473880692782096\n"
+      << "00\t5.4141012345247104\n"
+      << "01\t5.4141040197301509\n";
+}
+
+// The shipped tables are named kplan-bN-dM and the published ones keep
+// PyBDM's ctm-bN-dM: a published table loads beside the default tables as
+// its file is named, and ListTables tells them apart by name and
+// provenance.
+TEST(ServerLifecycleTest, PublishedTableLoadsBesideTheDefaultTables) {
+  const std::string dir =
+      absl::StrCat(::testing::TempDir(), "/kplan-published-", ::getpid());
+  std::filesystem::create_directories(dir);
+  const std::string published = dir + "/ctm-b4-d12.tsv";
+  WritePublishedTsv(published);
+  // No --ctm_dir: the default folder next to the binary (data/ctm).
+  auto started = testing::ServerProcess::Start(KPLAN_SERVER_BINARY,
+                                               {"--ctm_tables=" + published});
+  ASSERT_TRUE(started.ok()) << started.status();
+  v1::ListTablesResponse tables;
+  {
+    grpc::ClientContext context;
+    auto stub = v1::Planner::NewStub(grpc::CreateChannel(
+        (*started)->address(), grpc::InsecureChannelCredentials()));
+    ASSERT_TRUE(
+        stub->ListTables(&context, v1::ListTablesRequest(), &tables).ok());
+  }
+  std::map<std::string, const v1::TableInfo*> by_name;
+  for (const v1::TableInfo& t : tables.tables()) by_name[t.name()] = &t;
+  ASSERT_TRUE(by_name.contains("kplan-b4-d12")) << tables.DebugString();
+  ASSERT_TRUE(by_name.contains("ctm-b4-d12")) << tables.DebugString();
+  EXPECT_EQ(by_name["kplan-b4-d12"]->provenance().method(), "sampled");
+  EXPECT_EQ(by_name["kplan-b4-d12"]->alphabet(), 4);
+  EXPECT_EQ(by_name["ctm-b4-d12"]->provenance().method(), "published");
+  EXPECT_EQ(by_name["ctm-b4-d12"]->alphabet(), 4);
+  EXPECT_EQ(by_name["ctm-b4-d12"]->rows(), 3u);
+  // Every default table is the project's own.
+  for (const auto& [name, info] : by_name) {
+    if (name == "ctm-b4-d12") continue;
+    EXPECT_TRUE(absl::StartsWith(name, "kplan-b")) << name;
+    EXPECT_NE(info->provenance().method(), "published") << name;
+  }
+  EXPECT_EQ((*started)->Stop(SIGTERM), 0) << (*started)->Log();
+
+  // A file that does take a default table's name fails start-up, and the
+  // message names both files.
+  const std::string clash = dir + "/kplan-b4-d12.tsv";
+  WritePublishedTsv(clash);
+  auto [code, out] = RunServerToExit("--port=0 --ctm_tables=" + clash);
+  EXPECT_EQ(code, 1) << out;
+  EXPECT_THAT(out, HasSubstr("\"kplan-b4-d12\" is already loaded from"));
+  EXPECT_THAT(out, HasSubstr("data/ctm/kplan-b4-d12.kctm"));
+  EXPECT_THAT(out, HasSubstr(clash));
+  std::filesystem::remove_all(dir);
 }
 
 // Without tables the server would start and fail every BDM request; it
