@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "absl/flags/flag.h"
+#include "absl/strings/match.h"
 #include "absl/strings/str_format.h"
 #include "core/complexity/ctm_table_io.h"
 #include "core/complexity/symbols.h"
@@ -116,7 +117,13 @@ int RunConvert(const std::vector<std::string>& args) {
   }
   absl::StatusOr<CtmTable> t = Load(args[0]);
   if (!t.ok()) return Fail(t.status());
-  if (absl::Status s = WriteCtmTable(*t, args[1]); !s.ok()) return Fail(s);
+  // Binary to binary keeps a counts table's counts (a rename or copy);
+  // TSV holds values only.
+  absl::StatusOr<CtmCounts> counts = LoadCtmCounts(args[0]);
+  const absl::Status written = counts.ok() && !absl::EndsWith(args[1], ".tsv")
+                                   ? WriteCtmCounts(*counts, args[1])
+                                   : WriteCtmTable(*t, args[1]);
+  if (!written.ok()) return Fail(written);
   std::printf("%s -> %s: alphabet %d, lengths 1..%d, %llu rows\n",
               args[0].c_str(), args[1].c_str(), t->alphabet(), t->max_length(),
               static_cast<unsigned long long>(t->rows()));
