@@ -383,7 +383,7 @@ absl::StatusOr<BuildResult> BuildCtm(const BuildOptions& options) {
   auto fold = [&] {
     for (OutputCounts& c : partial) {
       total.Merge(c);
-      c = *empty;
+      c.Clear();
     }
   };
 

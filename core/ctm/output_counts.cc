@@ -1,5 +1,6 @@
 #include "core/ctm/output_counts.h"
 
+#include <algorithm>
 #include <utility>
 
 #include "absl/status/status.h"
@@ -64,6 +65,14 @@ uint64_t OutputCounts::StringCount(absl::Span<const Symbol> s) const {
   auto it = orbit_counts_.find(OrbitKey(s.data(), static_cast<int>(s.size())));
   if (it == orbit_counts_.end()) return 0;
   return it->second / OrbitSize(s);
+}
+
+void OutputCounts::Clear() {
+  for (std::vector<uint64_t>& row : class_counts_) {
+    std::fill(row.begin(), row.end(), 0);
+  }
+  orbit_counts_.clear();
+  machines_ = halting_machines_ = halting_weight_ = too_long_weight_ = 0;
 }
 
 void OutputCounts::AddCounts(

@@ -96,6 +96,9 @@ class OutputCounts {
   // Number of strings in the orbit of s under relabelings fixing 0.
   uint64_t OrbitSize(absl::Span<const Symbol> s) const;
 
+  // Back to no machines, keeping the arrays (no allocation).
+  void Clear();
+
   // Adds another instance's counts. REQUIRES: same alphabet, max_length and
   // string tracking.
   void Merge(const OutputCounts& other);
