@@ -1,5 +1,6 @@
-// Fuzzes CTM table loading from bytes: ParseCtmTsv, ParseCtmBinary and the
-// format-sniffing ParseCtmTable, then round-trips every table that loads.
+// Fuzzes CTM table loading from bytes: ParseCtmTsv, ParseCtmBinary (values
+// and counts versions), ParseCtmCounts and the format-sniffing ParseCtmTable,
+// then round-trips every table and every counts file that loads.
 //
 // Input: [mode][name][alphabet] then the file contents. Mode 3 appends the
 // binary format's checksum to the contents, so mutations reach the parser
@@ -143,6 +144,24 @@ void CheckTable(const CtmTable& table) {
   CheckSame(table, *tsv);
 }
 
+// Counts that loaded serialize and parse back to the same counts, and the
+// table derived from them is the one ParseCtmBinary gives for the bytes.
+void CheckCounts(const CtmCounts& counts, absl::string_view bytes,
+                 const std::string& name) {
+  absl::StatusOr<CtmCounts> again =
+      ParseCtmCounts(SerializeCtmCounts(counts), name);
+  FUZZ_CHECK_OK(again);
+  FUZZ_CHECK(again->counts == counts.counts);
+  FUZZ_CHECK(again->halting_weight == counts.halting_weight);
+  FUZZ_CHECK(again->too_long_weight == counts.too_long_weight);
+  FUZZ_CHECK(again->provenance.sample_ranges ==
+             counts.provenance.sample_ranges);
+  absl::StatusOr<CtmTable> derived = CtmTable::FromCounts(name, counts);
+  absl::StatusOr<CtmTable> parsed = ParseCtmBinary(bytes, name);
+  FUZZ_CHECK(derived.ok() == parsed.ok());
+  if (derived.ok()) CheckSame(*derived, *parsed);
+}
+
 // One input: the entry point below runs it.
 void FuzzOne(FuzzInput& in) {
   const uint8_t mode = in.Byte() % 4;
@@ -159,6 +178,10 @@ void FuzzOne(FuzzInput& in) {
   const bool binary = mode >= 2 || (mode == 1 && contents.size() >= 8 &&
                                     contents.compare(0, 8, "KPLANCTM") == 0);
   if (binary ? BinaryTooLarge(contents) : TsvTooLarge(contents)) return;
+  if (binary) {
+    absl::StatusOr<CtmCounts> counts = ParseCtmCounts(contents, name);
+    if (counts.ok()) CheckCounts(*counts, contents, name);
+  }
   absl::StatusOr<CtmTable> table =
       mode == 0   ? ParseCtmTsv(contents, name, alphabet)
       : mode == 1 ? ParseCtmTable(contents, name, alphabet)
