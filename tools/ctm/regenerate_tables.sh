@@ -20,7 +20,7 @@ mkdir -p "$out"
 TABLES=(
   "kplan-b2-d12|--states 5 --symbols 2 --exhaustive --max_steps 500 --max_length 12"
   "kplan-b3-d12|--states 4 --symbols 3 --samples 2982739968 --seed 1 --max_steps 2000 --max_length 12"
-  "kplan-b4-d12|--states 4 --symbols 4 --samples 5563482112 --seed 1 --max_steps 2000 --max_length 12;--states 4 --symbols 4 --samples 6785728512 --seed 2 --max_steps 2000 --max_length 12;--states 4 --symbols 4 --samples SEED3_SAMPLES --seed 3 --max_steps 2000 --max_length 12"
+  "kplan-b4-d12|--states 4 --symbols 4 --samples 5563482112 --seed 1 --max_steps 2000 --max_length 12;--states 4 --symbols 4 --samples 6785728512 --seed 2 --max_steps 2000 --max_length 12;--states 4 --symbols 4 --samples 58776682496 --seed 3 --max_steps 2000 --max_length 12"
   "kplan-b5-d12|--states 4 --symbols 5 --samples 13051297792 --seed 1 --max_steps 2000 --max_length 12"
   "kplan-b6-d11|--states 4 --symbols 6 --samples 2331705344 --seed 1 --max_steps 2000 --max_length 11"
   "kplan-b7-d11|--states 4 --symbols 7 --samples 2234908672 --seed 1 --max_steps 2000 --max_length 11"
