@@ -117,24 +117,23 @@ int RunBuild(const std::vector<std::string>& args) {
   // A rejected option is a usage error (2), so that a batch system does not
   // retry it: checked here, before any work, the same way BuildCtm does.
   if (!o.exhaustive) {
-    if (absl::StatusOr<CtmSampleRange> range = ctm::SampleRangeOf(o);
-        !range.ok()) {
+    absl::StatusOr<CtmSampleRange> range = ctm::SampleRangeOf(o);
+    if (!range.ok()) {
       std::fprintf(stderr, "%s\n", range.status().ToString().c_str());
       return 2;
     }
-  }
-  // An --out that already holds exactly this build (a rerun after the
-  // checkpoint was folded into it) is done.
-  if (!o.exhaustive && absl::EndsWith(out, kCtmBinaryExtension) &&
-      std::filesystem::exists(out)) {
-    absl::StatusOr<CtmCounts> done = LoadCtmCounts(out);
-    absl::StatusOr<CtmSampleRange> range = ctm::SampleRangeOf(o);
-    if (done.ok() && ctm::CheckResume(*done, o).ok() &&
-        done->provenance.sample_ranges[0].end == range->end) {
-      std::printf("%s already holds this build (machines [%llu, %llu))\n",
-                  out.c_str(), static_cast<unsigned long long>(range->begin),
-                  static_cast<unsigned long long>(range->end));
-      return 0;
+    // An --out that already holds exactly this build (a rerun after the
+    // checkpoint was folded into it) is done.
+    if (absl::EndsWith(out, kCtmBinaryExtension) &&
+        std::filesystem::exists(out)) {
+      absl::StatusOr<CtmCounts> done = LoadCtmCounts(out);
+      if (done.ok() && ctm::CheckResume(*done, o).ok() &&
+          done->provenance.sample_ranges[0].end == range->end) {
+        std::printf("%s already holds this build (machines [%llu, %llu))\n",
+                    out.c_str(), static_cast<unsigned long long>(range->begin),
+                    static_cast<unsigned long long>(range->end));
+        return 0;
+      }
     }
   }
 
