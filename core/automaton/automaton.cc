@@ -45,17 +45,6 @@ absl::StatusOr<Automaton> Automaton::Create(AutomatonSpec spec) {
   }
   const int64_t steps = int64_t{spec.horizon} + 1;
   const int64_t row = int64_t{spec.num_states} * num_actions;
-  if (row > kMaxSize / steps) {
-    return absl::InvalidArgumentError(absl::StrFormat(
-        "num_states * num_actions * (horizon + 1) must be <= %d, got %d * %d "
-        "* %d",
-        kMaxSize, spec.num_states, num_actions, steps));
-  }
-  if (spec.start_state < 0 || spec.start_state >= spec.num_states) {
-    return absl::InvalidArgumentError(
-        absl::StrFormat("start_state must be in 0..%d, got %d",
-                        spec.num_states - 1, spec.start_state));
-  }
   const int64_t layers = static_cast<int64_t>(spec.next.size());
   if (layers != 1 && layers != steps) {
     return absl::InvalidArgumentError(absl::StrFormat(
@@ -65,6 +54,18 @@ absl::StatusOr<Automaton> Automaton::Create(AutomatonSpec spec) {
     return absl::InvalidArgumentError(
         absl::StrFormat("reward must have as many layers as next (%d), got %d",
                         layers, spec.reward.size()));
+  }
+  // The cap counts what is stored: a stationary automaton keeps one layer
+  // however long its horizon. Checked before any layer is read or copied.
+  if (row > kMaxSize / layers) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "num_states * num_actions * layers must be <= %d, got %d * %d * %d",
+        kMaxSize, spec.num_states, num_actions, layers));
+  }
+  if (spec.start_state < 0 || spec.start_state >= spec.num_states) {
+    return absl::InvalidArgumentError(
+        absl::StrFormat("start_state must be in 0..%d, got %d",
+                        spec.num_states - 1, spec.start_state));
   }
   Automaton m;
   m.num_states_ = spec.num_states;

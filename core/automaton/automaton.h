@@ -37,7 +37,10 @@ struct AutomatonSpec {
 
 class Automaton {
  public:
-  // Largest |S|, and largest |S| * |A| * (T + 1) an automaton may have.
+  // Largest |S|, and largest number of table entries an automaton may store:
+  // |S| * |A| * layers, with 1 layer if stationary and T + 1 otherwise (a
+  // stationary automaton's horizon costs no table memory; the per-step
+  // memory of DpSolution::Solve() is charged to its WorkBudget instead).
   static constexpr int64_t kMaxStates = int64_t{1} << 28;
   static constexpr int64_t kMaxSize = int64_t{1} << 30;
   static constexpr int kMaxActions = 64;
@@ -51,7 +54,8 @@ class Automaton {
   // core/util/quote.h); horizon < 0; start_state out of range; a layer count
   // other than 1 or horizon + 1; a layer of the wrong size; a next state out of
   // range; a non-finite reward, or rewards whose largest total over the
-  // horizon overflows a double; |S| * |A| * (T + 1) > kMaxSize.
+  // horizon overflows a double; |S| * |A| * layers > kMaxSize (checked
+  // before any layer is read).
   static absl::StatusOr<Automaton> Create(AutomatonSpec spec);
 
   int num_states() const { return num_states_; }

@@ -83,8 +83,34 @@ TEST(AutomatonTest, ErrorsNameTheFieldAndValue) {
        "next must have 1 or horizon + 1 = 4 layers, got 2"},
       {[](AutomatonSpec& s) { s.reward.clear(); },
        "reward must have as many layers as next (1), got 0"},
-      {[](AutomatonSpec& s) { s.horizon = 1 << 29; },
-       "num_states * num_actions * (horizon + 1) must be <="},
+      // Two layers of 2^28 states and 5 actions: refused before the
+      // (wrong) layer sizes are even looked at.
+      {[](AutomatonSpec& s) {
+         s.num_states = 1 << 28;
+         s.action_names = {"a", "b", "c", "d", "e"};
+         s.horizon = 1;
+         s.next.push_back(s.next[0]);
+         s.reward.push_back(s.reward[0]);
+       },
+       "num_states * num_actions * layers must be <= 1073741824, got "
+       "268435456 * 5 * 2"},
+      // One layer counts once, but 2^28 * 5 is still too large.
+      {[](AutomatonSpec& s) {
+         s.num_states = 1 << 28;
+         s.action_names = {"a", "b", "c", "d", "e"};
+       },
+       "num_states * num_actions * layers must be <= 1073741824, got "
+       "268435456 * 5 * 1"},
+      // Exactly kMaxSize passes the cap; the layers' sizes are checked next.
+      {[](AutomatonSpec& s) {
+         s.num_states = 1 << 27;
+         s.action_names = {"a", "b", "c", "d"};
+         s.horizon = 1;
+         s.next.push_back(s.next[0]);
+         s.reward.push_back(s.reward[0]);
+       },
+       "next[0] must have num_states * num_actions = 536870912 entries, got "
+       "4"},
       // Finite, but four steps of 1e308 overflow: the DP would see inf.
       {[](AutomatonSpec& s) { s.reward[0][1] = 1e308; },
        "reward: the largest |reward| of each step, summed over the 4 steps, "
@@ -98,6 +124,17 @@ TEST(AutomatonTest, ErrorsNameTheFieldAndValue) {
     EXPECT_EQ(m.status().code(), absl::StatusCode::kInvalidArgument);
     EXPECT_THAT(m.status().message(), HasSubstr(c.message));
   }
+}
+
+// The size cap counts the stored layers: a stationary automaton's horizon
+// costs no table memory, so a long one is accepted.
+TEST(AutomatonTest, StationaryHorizonIsNotCountedInTheSizeCap) {
+  absl::StatusOr<Automaton> m = Automaton::Create(TwoStates(1 << 29));
+  ASSERT_TRUE(m.ok()) << m.status();
+  EXPECT_TRUE(m->stationary());
+  EXPECT_EQ(m->steps(), (1 << 29) + 1);
+  EXPECT_EQ(m->Next(1 << 29, 0, 1), 1u);
+  EXPECT_EQ(m->reward_bound(), (1 << 29) + 1.0);
 }
 
 // Action names are labels of at most kMaxActionNameBytes bytes; errors show

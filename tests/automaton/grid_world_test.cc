@@ -92,20 +92,43 @@ TEST(GridWorldTest, ValidationNamesFields) {
               HasSubstr("horizon must be >= 0, got -3"));
 }
 
-// Found by fuzzing: a large room with a horizon that is too long (or
-// negative) used to allocate its |S| * |A| tables (here 4 GB each) before
-// Automaton::Create() refused it.
+// Found by fuzzing: a large room used to allocate its |S| * |A| tables
+// (gigabytes) before Automaton::Create() refused it. The cap counts the one
+// stationary layer: |S| * |A| <= kMaxSize whatever the horizon.
 TEST(GridWorldTest, RefusesOversizedWorldsBeforeBuildingThem) {
-  GridSpec spec = Eval1(10000);  // 10^8 cells, 5 actions
+  GridSpec spec = Eval1(15000);  // 2.25 * 10^8 cells, 5 actions
   spec.horizon = 35;
   absl::StatusOr<Automaton> m = MakeGridWorld(spec);
   EXPECT_EQ(m.status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_THAT(m.status().message(),
-              HasSubstr("num_states * num_actions * (horizon + 1) must be <= "
-                        "1073741824, got 100000000 * 5 * 36"));
+              HasSubstr("num_states * num_actions * layers must be <= "
+                        "1073741824, got 225000000 * 5 * 1"));
+  spec.horizon = 0;
+  EXPECT_THAT(MakeGridWorld(spec).status().message(),
+              HasSubstr("got 225000000 * 5 * 1"));
   spec.horizon = -2;
   m = MakeGridWorld(spec);
   EXPECT_THAT(m.status().message(), HasSubstr("horizon must be >= 0, got -2"));
+}
+
+// A 256 x 256 MovingAI map with 4 actions and T = 399 stores 2^18 * 4
+// entries; |S| * |A| * (T + 1) would be 4.2 * 10^8 (and an 8-action
+// 512 x 512 map with T = 999 2.1 * 10^9, over kMaxSize), but only one layer
+// is stored.
+TEST(GridWorldTest, LongHorizonsOnLargeMapsAreAccepted) {
+  GridSpec spec = Eval1(256, GridActions::kFour);
+  spec.horizon = 399;
+  absl::StatusOr<Automaton> m = MakeGridWorld(spec);
+  ASSERT_TRUE(m.ok()) << m.status();
+  EXPECT_EQ(m->num_states(), 256 * 256);
+  EXPECT_EQ(m->horizon(), 399);
+  EXPECT_TRUE(m->stationary());
+
+  spec = Eval1(512, GridActions::kEight);
+  spec.horizon = 999;
+  m = MakeGridWorld(spec);
+  ASSERT_TRUE(m.ok()) << m.status();
+  EXPECT_EQ(m->steps(), 1000);
 }
 
 }  // namespace

@@ -8,7 +8,7 @@
 # `rpc` drives the gRPC service in process, so it needs the service
 # (KPLAN_BUILD_SERVICE=ON); fuzz_<name>_LIBS lists what a target links
 # besides kplan_core.
-set(KPLAN_FUZZ_TARGETS automaton_spec complexity ctm_table grid_world)
+set(KPLAN_FUZZ_TARGETS automaton_spec complexity ctm_table grid_world movingai)
 if(TARGET kplan_service)
   list(APPEND KPLAN_FUZZ_TARGETS rpc)
   set(fuzz_rpc_LIBS kplan_service kplan_proto)

@@ -3,9 +3,10 @@
 // horizons, in range and far out of it.
 //
 // For every world that builds it checks the generator's contract: |S| and
-// |A| match, moves go where the action says or stay put (at a wall or an
-// obstacle), obstacles are never entered, rewards are 1 exactly for moves
-// into a goal, and the dynamic programming values are in 0..T+1.
+// |A| match, moves go where the action says or stay put (at a wall, an
+// obstacle or a corner a diagonal would cut), obstacles are never entered,
+// rewards are 1 exactly for moves into a goal, and the dynamic programming
+// values are in 0..T+1.
 #include <cstdint>
 #include <cstdlib>
 #include <string>
@@ -19,8 +20,9 @@ namespace kplan::fuzz {
 namespace {
 
 // Worlds up to this |S| * |A| * (T + 1) are built and solved; larger ones
-// that the core accepts (up to Automaton::kMaxSize) are skipped as slow,
-// while larger ones still must be refused without building anything.
+// that the core accepts (one stationary layer: |S| * |A| up to
+// Automaton::kMaxSize, whatever T) are skipped as slow, while larger ones
+// still must be refused without building anything.
 constexpr int64_t kMaxBuiltSize = int64_t{1} << 16;
 
 // The action order restated independently of core/automaton/grid_world.cc
@@ -71,7 +73,15 @@ void CheckWorld(const GridSpec& spec, const Automaton& m) {
       const Cell to{c.x + deltas[a].dx, c.y + deltas[a].dy};
       const bool inside =
           to.x >= 1 && to.x <= spec.width && to.y >= 1 && to.y <= spec.height;
-      const bool moves = inside && !blocked[GridState(spec, to)];
+      auto free = [&](Cell d) {
+        return d.x >= 1 && d.x <= spec.width && d.y >= 1 &&
+               d.y <= spec.height && !blocked[GridState(spec, d)];
+      };
+      // No cutting corners: a diagonal needs both cells it passes free.
+      const bool diagonal = deltas[a].dx != 0 && deltas[a].dy != 0;
+      const bool moves = inside && free(to) &&
+                         (!diagonal || (free({c.x + deltas[a].dx, c.y}) &&
+                                        free({c.x, c.y + deltas[a].dy})));
       FUZZ_CHECK(next ==
                  (moves ? GridState(spec, to) : static_cast<StateId>(s)));
       if (!blocked[s]) FUZZ_CHECK(!blocked[next]);
@@ -117,9 +127,9 @@ void FuzzOne(FuzzInput& in) {
   if (spec.width >= 1 && spec.height >= 1 && spec.horizon >= 0 &&
       cells <= Automaton::kMaxStates) {
     // No overflow: cells <= 2^28, actions <= 9, horizon + 1 <= 2^31.
-    const int64_t entries =
-        cells * GridActionCount(spec.actions) * (int64_t{spec.horizon} + 1);
-    if (entries > kMaxBuiltSize && entries <= Automaton::kMaxSize) {
+    const int64_t stored = cells * GridActionCount(spec.actions);
+    const int64_t entries = stored * (int64_t{spec.horizon} + 1);
+    if (entries > kMaxBuiltSize && stored <= Automaton::kMaxSize) {
       return;  // valid but slow: skipped (see kMaxBuiltSize)
     }
   }
