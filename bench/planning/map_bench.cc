@@ -183,7 +183,7 @@ void BM_MapDp(benchmark::State& state, int kind, int size, int moves) {
   for (auto _ : state) {
     std::shared_ptr<const DpSolution> dp =
         SolveDp(*in.automaton, &seconds, &why);
-    if (dp == nullptr) break;
+    if (dp == nullptr) continue;  // one iteration: ends the loop
     bytes = static_cast<int64_t>(dp->bytes());
     log2_paths =
         CountOptimalSequences(*in.automaton, *dp, in.automaton->start_state())
@@ -217,7 +217,7 @@ void RunCops(benchmark::State& state, SearchMode mode, int kind, int size,
   std::string why;
   for (auto _ : state) {
     std::shared_ptr<const DpSolution> dp = SolveDp(*in.automaton, &dp_s, &why);
-    if (dp == nullptr) break;
+    if (dp == nullptr) continue;  // one iteration: ends the loop
     dp_bytes = static_cast<int64_t>(dp->bytes());
     SearchOptions o;
     o.mode = mode;
@@ -237,7 +237,7 @@ void RunCops(benchmark::State& state, SearchMode mode, int kind, int size,
         PlanSearch::Create(in.automaton, table, o, caches);
     if (!search.ok()) {
       why = std::string(search.status().message());
-      break;
+      continue;
     }
     bytes_per_node = (*search)->bytes_per_node();
     while (std::optional<PlanResult> r = (*search)->Next()) {
