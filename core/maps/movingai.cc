@@ -9,6 +9,7 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
 #include "core/util/quote.h"
@@ -16,20 +17,54 @@
 namespace kplan {
 namespace {
 
-// The lines of `text`: split on '\n', one trailing '\r' dropped from each
-// (so "\r\n" files read as "\n" ones), and the empty piece after a final
-// '\n' is not a line.
-std::vector<absl::string_view> SplitLines(absl::string_view text) {
-  std::vector<absl::string_view> lines = absl::StrSplit(text, '\n');
-  if (!lines.empty() && lines.back().empty()) lines.pop_back();
-  for (absl::string_view& line : lines) {
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-  }
-  return lines;
-}
+// Reads `text` line by line without copying or indexing it: the memory a
+// parse takes follows the map header (checked against max_cells), not the
+// text's size. A line ends at '\n', one '\r' before it is dropped (so "\r\n"
+// files read as "\n" ones), and the empty piece after a final '\n' is not a
+// line.
+class LineReader {
+ public:
+  explicit LineReader(absl::string_view text) : rest_(text) {}
 
-std::vector<absl::string_view> Fields(absl::string_view line) {
-  return absl::StrSplit(line, absl::ByAnyChar(" \t"), absl::SkipEmpty());
+  // The next line; false at the end of the text.
+  bool Next(absl::string_view& line) {
+    if (rest_.empty()) return false;
+    const size_t end = rest_.find('\n');
+    line = rest_.substr(0, end);
+    rest_.remove_prefix(end == absl::string_view::npos ? rest_.size()
+                                                       : end + 1);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    ++read_;
+    return true;
+  }
+
+  // The 0-based index of the line Next() returns next.
+  size_t next_index() const { return read_; }
+
+  bool OnlyEmptyLinesLeft() const {
+    LineReader copy = *this;
+    absl::string_view line;
+    while (copy.Next(line)) {
+      if (!line.empty()) return false;
+    }
+    return true;
+  }
+
+ private:
+  absl::string_view rest_;
+  size_t read_ = 0;
+};
+
+// The space- or tab-separated fields of a line, at most `max` + 1 of them:
+// enough to tell "too many" without splitting a long line entirely.
+std::vector<absl::string_view> Fields(absl::string_view line, size_t max) {
+  std::vector<absl::string_view> fields;
+  for (absl::string_view f :
+       absl::StrSplit(line, absl::ByAnyChar(" \t"), absl::SkipEmpty())) {
+    fields.push_back(f);
+    if (fields.size() > max) break;
+  }
+  return fields;
 }
 
 // "map line L: ..." / "scen line L: ..."; `line` is 0-based.
@@ -38,9 +73,9 @@ absl::Status LineError(const char* file, size_t line, const std::string& what) {
       absl::StrFormat("%s line %d: %s", file, line + 1, what));
 }
 
-// The line's text for a message, or "end of file".
-std::string Got(const std::vector<absl::string_view>& lines, size_t i) {
-  return i < lines.size() ? Quote(lines[i]) : std::string("end of file");
+// A line's text for a message, or "end of file" if there was none.
+std::string Got(bool read, absl::string_view line) {
+  return read ? Quote(line) : std::string("end of file");
 }
 
 bool Passable(char c) { return c == '.' || c == 'G' || c == 'S'; }
@@ -52,24 +87,25 @@ absl::StatusOr<int> ParseSize(absl::string_view keyword,
   int64_t n = 0;
   if (!absl::SimpleAtoi(value, &n) || n < 1 ||
       n > std::numeric_limits<int>::max()) {
-    return LineError(
-        "map", line,
-        absl::StrFormat("%s must be an integer in 1..%d, got %s", keyword,
-                        std::numeric_limits<int>::max(), Quote(value)));
+    return LineError("map", line,
+                     absl::StrFormat("%s must be an integer in 1..%d, got %s",
+                                     keyword, std::numeric_limits<int>::max(),
+                                     Quote(value)));
   }
   return static_cast<int>(n);
 }
 
-// The "height H" / "width W" lines, in either order, each once, then "map".
-// Returns the index of the first row's line.
-absl::StatusOr<size_t> ParseHeader(const std::vector<absl::string_view>& lines,
-                                   int64_t max_cells, GridMap& map) {
+// "type octile", then "height H" and "width W" in either order, each once,
+// then "map". Leaves `in` at the first row.
+absl::Status ParseHeader(LineReader& in, int64_t max_cells, GridMap& map) {
+  absl::string_view line;
+  const bool read = in.Next(line);
   const std::vector<absl::string_view> type =
-      lines.empty() ? std::vector<absl::string_view>{} : Fields(lines[0]);
+      read ? Fields(line, 2) : std::vector<absl::string_view>{};
   if (type.size() != 2 || type[0] != "type") {
     return LineError(
         "map", 0,
-        absl::StrFormat("expected \"type octile\", got %s", Got(lines, 0)));
+        absl::StrFormat("expected \"type octile\", got %s", Got(read, line)));
   }
   if (type[1] != "octile") {
     return LineError(
@@ -78,27 +114,28 @@ absl::StatusOr<size_t> ParseHeader(const std::vector<absl::string_view>& lines,
   }
   size_t height_line = 0;  // 0: not seen yet (line 0 is the type)
   size_t width_line = 0;
-  for (size_t i = 1;; ++i) {
+  while (true) {
     const char* expected = height_line == 0 && width_line == 0
                                ? "\"height H\" or \"width W\""
                            : height_line == 0 ? "\"height H\""
                            : width_line == 0  ? "\"width W\""
                                               : "\"map\"";
-    if (i >= lines.size()) {
+    const size_t i = in.next_index();
+    if (!in.Next(line)) {
       return LineError(
           "map", i, absl::StrFormat("expected %s, got end of file", expected));
     }
-    const std::vector<absl::string_view> f = Fields(lines[i]);
+    const std::vector<absl::string_view> f = Fields(line, 2);
     const absl::string_view keyword = f.empty() ? "" : f[0];
     if (keyword == "map" && f.size() == 1 && height_line != 0 &&
         width_line != 0) {
-      return i + 1;
+      return absl::OkStatus();
     }
     const bool is_height = keyword == "height";
     if ((!is_height && keyword != "width") || f.size() != 2) {
       return LineError(
           "map", i,
-          absl::StrFormat("expected %s, got %s", expected, Quote(lines[i])));
+          absl::StrFormat("expected %s, got %s", expected, Quote(line)));
     }
     size_t& seen = is_height ? height_line : width_line;
     if (seen != 0) {
@@ -124,28 +161,39 @@ absl::StatusOr<size_t> ParseHeader(const std::vector<absl::string_view>& lines,
   }
 }
 
+absl::Status ScenField(size_t line, const char* name, absl::string_view value,
+                       int lo, int hi, int& out) {
+  if (!absl::SimpleAtoi(value, &out)) {
+    return LineError(
+        "scen", line,
+        absl::StrFormat("%s must be an integer, got %s", name, Quote(value)));
+  }
+  if (out < lo || out > hi) {
+    return LineError(
+        "scen", line,
+        absl::StrFormat("%s must be in %d..%d, got %d", name, lo, hi, out));
+  }
+  return absl::OkStatus();
+}
+
 }  // namespace
 
 absl::StatusOr<GridMap> ParseMovingAiMap(absl::string_view text,
                                          int64_t max_cells) {
-  const std::vector<absl::string_view> lines = SplitLines(text);
+  LineReader in(text);
   GridMap map;
-  absl::StatusOr<size_t> first_row = ParseHeader(lines, max_cells, map);
-  if (!first_row.ok()) return first_row.status();
+  if (absl::Status s = ParseHeader(in, max_cells, map); !s.ok()) return s;
   const size_t width = static_cast<size_t>(map.width);
   for (int y = 1; y <= map.height; ++y) {
-    const size_t i = *first_row + y - 1;
+    const size_t i = in.next_index();
     // Only empty lines left: the file ends early, rather than a short row.
-    bool rest_empty = true;
-    for (size_t j = i; rest_empty && j < lines.size(); ++j) {
-      rest_empty = lines[j].empty();
-    }
-    if (rest_empty) {
+    if (in.OnlyEmptyLinesLeft()) {
       return LineError("map", i,
                        absl::StrFormat("map has %d rows, header says height %d",
                                        y - 1, map.height));
     }
-    const absl::string_view row = lines[i];
+    absl::string_view row;
+    in.Next(row);
     for (size_t x = 0; x < row.size() && x < width; ++x) {
       const char c = row[x];
       if (Blocked(c)) {
@@ -165,61 +213,50 @@ absl::StatusOr<GridMap> ParseMovingAiMap(absl::string_view text,
                           row.size(), map.width));
     }
   }
-  for (size_t i = *first_row + map.height; i < lines.size(); ++i) {
-    if (!lines[i].empty()) {
+  while (true) {
+    const size_t i = in.next_index();
+    absl::string_view line;
+    if (!in.Next(line)) break;
+    if (!line.empty()) {
       return LineError(
           "map", i,
           absl::StrFormat("expected only empty lines after the %d rows of the "
                           "map, got %s",
-                          map.height, Quote(lines[i])));
+                          map.height, Quote(line)));
     }
   }
   return map;
 }
 
-namespace {
-
-absl::Status ScenField(size_t line, const char* name, absl::string_view value,
-                       int lo, int hi, int& out) {
-  if (!absl::SimpleAtoi(value, &out)) {
-    return LineError(
-        "scen", line,
-        absl::StrFormat("%s must be an integer, got %s", name, Quote(value)));
-  }
-  if (out < lo || out > hi) {
-    return LineError(
-        "scen", line,
-        absl::StrFormat("%s must be in %d..%d, got %d", name, lo, hi, out));
-  }
-  return absl::OkStatus();
-}
-
-}  // namespace
-
 absl::StatusOr<std::vector<Scenario>> ParseMovingAiScenarios(
     absl::string_view text) {
-  const std::vector<absl::string_view> lines = SplitLines(text);
+  LineReader in(text);
+  absl::string_view line;
+  const bool read = in.Next(line);
   const std::vector<absl::string_view> version =
-      lines.empty() ? std::vector<absl::string_view>{} : Fields(lines[0]);
+      read ? Fields(line, 2) : std::vector<absl::string_view>{};
   if (version.size() != 2 || version[0] != "version" ||
       (version[1] != "1" && version[1] != "1.0" && version[1] != "1.00")) {
     return LineError("scen", 0,
                      absl::StrFormat("expected \"version 1\" (or \"version "
                                      "1.0\"), got %s",
-                                     Got(lines, 0)));
+                                     Got(read, line)));
   }
   constexpr int kMax = std::numeric_limits<int>::max();
   std::vector<Scenario> out;
-  for (size_t i = 1; i < lines.size(); ++i) {
-    const std::vector<absl::string_view> f = Fields(lines[i]);
-    if (f.empty()) continue;
+  while (true) {
+    const size_t i = in.next_index();
+    if (!in.Next(line)) break;
+    const std::vector<absl::string_view> f = Fields(line, 9);
+    if (f.empty()) continue;  // an empty (or blank) line
     if (f.size() != 9) {
       return LineError(
           "scen", i,
           absl::StrFormat("expected 9 fields (bucket, map, map width, map "
                           "height, start x, start y, goal x, goal y, optimal "
-                          "length), got %d",
-                          f.size()));
+                          "length), got %s",
+                          f.size() > 9 ? std::string("more")
+                                       : absl::StrCat(f.size())));
     }
     Scenario s;
     s.line = static_cast<int>(i + 1);

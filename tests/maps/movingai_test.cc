@@ -82,6 +82,13 @@ TEST(MovingAiMapTest, HeaderErrorsNameTheLine) {
       {"", "map line 1: expected \"type octile\", got end of file"},
       {"height 2\nwidth 2\nmap\n..\n..\n",
        "map line 1: expected \"type octile\", got \"height 2\""},
+      {"type octile 8\nheight 2\nwidth 2\nmap\n..\n..\n",
+       "map line 1: expected \"type octile\", got \"type octile 8\""},
+      {"\ntype octile\nheight 2\nwidth 2\nmap\n..\n..\n",
+       "map line 1: expected \"type octile\", got \"\""},
+      {"type octile\nheight 2 3\nwidth 2\nmap\n..\n..\n",
+       "map line 2: expected \"height H\" or \"width W\", got \"height 2 "
+       "3\""},
       {"type tile\nheight 2\nwidth 2\nmap\n..\n..\n",
        "map line 1: map type must be \"octile\", got \"tile\""},
       {"type octile\n",
@@ -254,6 +261,11 @@ TEST(MovingAiScenarioTest, ErrorsNameTheLine) {
             "height, start x, start y, goal x, goal y, optimal length), got 8");
   EXPECT_THAT(ScenError(v + "0 my map.map 4 4 0 0 1 1 1\n"),
               StartsWith("scen line 3: expected 9 fields"));
+  EXPECT_THAT(ScenError(v + "\n\n0 a.map 4 4 0 0 1 1 1 " +
+                        std::string(100000, 'x') + " y z\n"),
+              HasSubstr("scen line 5: expected 9 fields (bucket, map, map "
+                        "width, map height, start x, start y, goal x, goal y, "
+                        "optimal length), got more"));
   EXPECT_EQ(ScenError(v + "0 a.map 4 3 4 0 1 1 1\n"),
             "scen line 3: start x must be in 0..3, got 4");
   EXPECT_EQ(ScenError(v + "0 a.map 4 3 0 3 1 1 1\n"),
