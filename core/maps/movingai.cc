@@ -87,10 +87,10 @@ absl::StatusOr<int> ParseSize(absl::string_view keyword,
   int64_t n = 0;
   if (!absl::SimpleAtoi(value, &n) || n < 1 ||
       n > std::numeric_limits<int>::max()) {
-    return LineError("map", line,
-                     absl::StrFormat("%s must be an integer in 1..%d, got %s",
-                                     keyword, std::numeric_limits<int>::max(),
-                                     Quote(value)));
+    return LineError(
+        "map", line,
+        absl::StrFormat("%s must be an integer in 1..%d, got %s", keyword,
+                        std::numeric_limits<int>::max(), Quote(value)));
   }
   return static_cast<int>(n);
 }
@@ -252,11 +252,11 @@ absl::StatusOr<std::vector<Scenario>> ParseMovingAiScenarios(
     if (f.size() != 9) {
       return LineError(
           "scen", i,
-          absl::StrFormat("expected 9 fields (bucket, map, map width, map "
-                          "height, start x, start y, goal x, goal y, optimal "
-                          "length), got %s",
-                          f.size() > 9 ? std::string("more")
-                                       : absl::StrCat(f.size())));
+          absl::StrFormat(
+              "expected 9 fields (bucket, map, map width, map "
+              "height, start x, start y, goal x, goal y, optimal "
+              "length), got %s",
+              f.size() > 9 ? std::string("more") : absl::StrCat(f.size())));
     }
     Scenario s;
     s.line = static_cast<int>(i + 1);
