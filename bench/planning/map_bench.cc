@@ -3,17 +3,18 @@
 // maps of 64x64 .. 512x512 cells with 4-connected moves, for a start/goal
 // pair whose shortest path has about 100, 200, 400 or 1000 moves.
 //
-// Instance: map seed 1; the start is the free cell nearest (1,1), the goal a
-// seeded (seed 1) choice among the cells exactly d BFS moves away
-// (ProblemAtDistance); horizon T = d - 1 (ShortestPathMoves), so the optimal
-// runs are exactly the shortest paths and COPS orders shortest paths by BDM.
-// Table: the published 4-symbol ctm-b4-d12 from KPLAN_SHARED_DIR (skipped
+// Instance: map seed 1 (kinds: see kKinds); the start is the free cell nearest
+// (1,1), the goal a seeded (seed 1) choice among the cells exactly d BFS moves
+// away (ProblemAtDistance); horizon T = d - 1 (ShortestPathMoves), so the
+// optimal runs are exactly the shortest paths and COPS orders shortest paths by
+// BDM. Table: the published 4-symbol ctm-b4-d12 from KPLAN_SHARED_DIR (skipped
 // with a message if absent); BDM recursive, block 12, min length 2.
 // 8-connected maps are not measured here (no published 8-symbol table).
 //
 // Budgets, so that every run ends: the DP and the search together stay
 // within kMemoryBudget (2 GiB; the search gets what the DP and the bound
-// leave), at most kMaxNodes expansions and kDeadline per search; a search
+// leave), at most kMaxNodes (20 M) expansions and kDeadline (30 s) per
+// search; both budgets can be raised from the environment; a search
 // that hits one stops cleanly and the label says which (stop=...).
 //
 // Counters (times in seconds, memory in MB = 1e6 bytes):
@@ -32,11 +33,13 @@
 // --benchmark_filter='Paper/rooms/256/d400'
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <tuple>
 
@@ -56,8 +59,15 @@
 namespace kplan {
 namespace {
 
-constexpr int64_t kMemoryBudget = int64_t{2} << 30;  // DP + bound + search
-constexpr int64_t kMaxNodes = 20'000'000;
+// Defaults; KPLAN_MAP_BENCH_MAX_MB and KPLAN_MAP_BENCH_MAX_NODES override
+// them (e.g. to see how far past the budget a first path lies).
+int64_t EnvOr(const char* name, int64_t fallback) {
+  const char* env = std::getenv(name);
+  return env != nullptr && std::atoll(env) > 0 ? std::atoll(env) : fallback;
+}
+const int64_t kMemoryBudget =  // DP + bound + search
+    EnvOr("KPLAN_MAP_BENCH_MAX_MB", 2048) << 20;
+const int64_t kMaxNodes = EnvOr("KPLAN_MAP_BENCH_MAX_NODES", 20'000'000);
 constexpr absl::Duration kDeadline = absl::Seconds(30);
 constexpr int kPaths = 10;
 
@@ -89,9 +99,20 @@ double PeakRssMb() {
   return 0;
 }
 
-constexpr mapgen::MapKind kKinds[] = {
-    mapgen::MapKind::kMaze, mapgen::MapKind::kRooms, mapgen::MapKind::kRandom,
-    mapgen::MapKind::kOpen};
+// The map kinds measured: maze (corridors 1 wide: a unique shortest path),
+// maze-w3 (corridors 3 wide), rooms (15 x 15, 1-2 doors per wall), random
+// (20% blocked), open (no obstacles).
+struct Kind {
+  const char* name;
+  mapgen::MapKind kind;
+  int corridor_width;
+};
+constexpr Kind kKinds[] = {{"maze", mapgen::MapKind::kMaze, 1},
+                           {"maze-w3", mapgen::MapKind::kMaze, 3},
+                           {"rooms", mapgen::MapKind::kRooms, 1},
+                           {"random", mapgen::MapKind::kRandom, 1},
+                           {"open", mapgen::MapKind::kOpen, 1}};
+constexpr int kNumKinds = sizeof(kKinds) / sizeof(kKinds[0]);
 
 struct Instance {
   std::string name;  // "rooms/256/d400"
@@ -108,10 +129,10 @@ const Instance& GetInstance(int kind, int size, int moves) {
   auto [it, inserted] = cache->try_emplace({kind, size, moves});
   Instance& in = it->second;
   if (!inserted) return in;
-  in.name = absl::StrFormat("%s/%d/d%d", mapgen::MapKindName(kKinds[kind]),
-                            size, moves);
+  in.name = absl::StrFormat("%s/%d/d%d", kKinds[kind].name, size, moves);
   mapgen::MapOptions o;
-  o.kind = kKinds[kind];
+  o.kind = kKinds[kind].kind;
+  o.corridor_width = kKinds[kind].corridor_width;
   o.width = o.height = size;
   o.seed = 1;
   absl::StatusOr<GridMap> map = mapgen::GenerateMap(o);
@@ -292,11 +313,10 @@ constexpr int kRows[][2] = {{64, 100},  {128, 200}, {256, 50},
                             {256, 400}, {512, 400}, {512, 1000}};
 
 void Register(const char* what, void (*fn)(benchmark::State&, int, int, int)) {
-  for (int kind = 0; kind < 4; ++kind) {
+  for (int kind = 0; kind < kNumKinds; ++kind) {
     for (const auto& [size, moves] : kRows) {
       benchmark::RegisterBenchmark(
-          absl::StrFormat("%s/%s/%d/d%d", what,
-                          mapgen::MapKindName(kKinds[kind]), size, moves)
+          absl::StrFormat("%s/%s/%d/d%d", what, kKinds[kind].name, size, moves)
               .c_str(),
           fn, kind, size, moves)
           ->Iterations(1)
