@@ -44,6 +44,9 @@ constexpr char kUsage[] =
     "Automata: --spec FILE.json (the request in protobuf JSON), or grid\n"
     "shortcuts --preset eval1|eval2-corner|eval2-center, --grid N,\n"
     "--goal corner|center|X,Y, --start X,Y, --actions 4|5|8|9, --horizon T;\n"
+    "a MovingAI map: --map FILE.map --start X,Y --goal X,Y (the horizon\n"
+    "defaults to a shortest path's), or --scen FILE.scen [--scen_index I]\n"
+    "(cops: without an index, every problem, one line each; docs/maps.md);\n"
     "--start_cell X,Y (solve, cops, plan) and --starts 'X,Y;X,Y' (scap)\n"
     "pick start cells.\n"
     "\n"
@@ -86,8 +89,9 @@ const Flags kCommon = {"server",         "timeout_ms",    "format",
                        "tls_server_name"};
 const Flags kEstimator = {"estimator", "table",      "partition",
                           "block",     "min_length", "shift"};
-const Flags kAutomaton = {"spec",    "preset", "grid",  "width",     "height",
-                          "actions", "goal",   "start", "obstacles", "horizon"};
+const Flags kAutomaton = {"spec",      "preset",  "grid", "width",
+                          "height",    "actions", "goal", "start",
+                          "obstacles", "horizon", "map"};
 const Flags kBudget = {"max_nodes", "max_memory_bytes"};
 const Flags kStart = {"start_state", "start_cell"};
 
@@ -101,8 +105,10 @@ Flags FlagsOf(const std::string& command) {
                  kEstimator,
                  kBudget,
                  kStart,
-                 {"k", "progress_interval_ms", "action_names", "svg",
-                  command == "cops" ? "mode" : "beta"}});
+                 {"k", "progress_interval_ms", "action_names", "svg"},
+                 command == "cops" ? Flags{"mode", "bfs_path", "scen",
+                                           "scen_index", "scen_range"}
+                                   : Flags{"beta"}});
   }
   if (command == "scap") {
     return Join({kAutomaton,

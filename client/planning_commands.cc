@@ -23,6 +23,8 @@
 #include "client/output.h"
 #include "client/render.h"
 #include "client/request_flags.h"
+#include "client/scenarios.h"
+#include "core/maps/grid_paths.h"
 #include "kplan/v1/planner.grpc.pb.h"
 
 ABSL_FLAG(std::string, svg, "",
@@ -58,12 +60,18 @@ ABSL_FLAG(std::string, starts, "",
           "from");
 ABSL_FLAG(bool, values, false,
           "solve, scap: V_0 of every state (with its cell in a grid world)");
+ABSL_FLAG(bool, bfs_path, false,
+          "cops: also return the path a plain breadth-first search finds "
+          "(include_bfs_path; grid worlds with the default horizon)");
 ABSL_FLAG(bool, action_names, false,
           "cops, plan, scap: repeat the action names in every solution or "
           "plan (include_action_names; they are in the summary anyway)");
 
 namespace kplan::client {
 namespace {
+
+// Rooms wider or taller than this are not printed as text.
+constexpr int kMaxAsciiSide = 120;
 
 // Fills the automaton part every planning request shares.
 template <typename Request>
@@ -72,9 +80,10 @@ absl::Status BuildCommon(Request* request) {
   if (absl::Status s = ApplyGridFlags(request->mutable_automaton()); !s.ok()) {
     return s;
   }
-  if (!request->has_automaton()) {
+  if (!request->has_automaton() && !HasScenarioFlags()) {
     return absl::InvalidArgumentError(
-        "no automaton: give --spec FILE.json or grid flags (--preset, --grid)");
+        "no automaton: give --spec FILE.json, grid flags (--preset, --grid) "
+        "or a map (--map, --scen)");
   }
   return absl::OkStatus();
 }
@@ -210,9 +219,26 @@ int ConsumeSearch(grpc::ClientContext& context,
         static_cast<long long>(p.nodes_expanded()), p.elapsed_seconds(),
         summary.optimal_reward(), summary.start_state(),
         AtCell(summary.has_start_cell(), summary.start_cell()).c_str());
+    if (summary.has_bfs_path()) {
+      const v1::Solution& bfs = summary.bfs_path();
+      std::printf(
+          "plain breadth-first search path: complexity %.4f, %d "
+          "moves, %d turns  %s\n",
+          bfs.complexity(), bfs.actions_size(),
+          CountTurns(
+              std::vector<int>(bfs.actions().begin(), bfs.actions().end())),
+          bfs.digits().c_str());
+    }
     if (summary.has_grid() && !found.empty()) {
-      std::printf("\nsequence #1:\n%s",
-                  AsciiRoom(summary.grid(), PathOf(found[0].cells())).c_str());
+      if (summary.grid().width() <= kMaxAsciiSide &&
+          summary.grid().height() <= kMaxAsciiSide) {
+        std::printf(
+            "\nsequence #1:\n%s",
+            AsciiRoom(summary.grid(), PathOf(found[0].cells())).c_str());
+      } else {
+        std::printf("(the %dx%d room is not drawn as text: use --svg FILE)\n",
+                    summary.grid().width(), summary.grid().height());
+      }
     }
     std::fflush(stdout);
   }
@@ -224,7 +250,14 @@ int ConsumeSearch(grpc::ClientContext& context,
       paths.push_back(PathOf(s.cells()));
       titles.push_back(absl::StrFormat("%d: %.2f", s.rank(), s.complexity()));
     }
-    if (!WriteFile(svg, SvgTrajectories(summary.grid(), paths, titles))) {
+    const std::string figure =
+        summary.grid().map().empty()
+            ? SvgTrajectories(summary.grid(), paths, titles)
+            : SvgMap(summary.grid(), paths, titles,
+                     PathOf(summary.bfs_path().cells()),
+                     absl::StrFormat("BFS: %.2f",
+                                     summary.bfs_path().complexity()));
+    if (!WriteFile(svg, figure)) {
       return UsageError("cannot write --svg " + svg);
     }
   }
@@ -330,6 +363,21 @@ int RunCops(const std::vector<std::string>& args) {
   if (absl::Status s = BuildSearch(&request); !s.ok()) {
     return UsageError(std::string(s.message()));
   }
+  if (absl::GetFlag(FLAGS_bfs_path)) request.set_include_bfs_path(true);
+  std::vector<ScenarioProblem> problems;
+  if (HasScenarioFlags()) {
+    absl::StatusOr<std::vector<ScenarioProblem>> loaded =
+        LoadScenarioProblems();
+    if (!loaded.ok()) return UsageError(std::string(loaded.status().message()));
+    problems = *std::move(loaded);
+    if (SingleScenario()) {
+      ApplyScenario(problems[0], &request);
+      // The point of a scenario: the simplest paths next to a plain BFS's.
+      if (!request.automaton().grid().has_horizon()) {
+        request.set_include_bfs_path(true);
+      }
+    }
+  }
   const std::string mode = absl::GetFlag(FLAGS_mode);
   if (mode == "paper" ||
       (mode.empty() && request.mode() == v1::COPS_MODE_UNSPECIFIED)) {
@@ -339,6 +387,13 @@ int RunCops(const std::vector<std::string>& args) {
   } else if (!mode.empty()) {
     return UsageError(
         std::string(FlagError("mode", "paper or exact").message()));
+  }
+  if (HasScenarioFlags() && !SingleScenario()) {
+    // A batch reports the simplest path of each problem: one by default.
+    if (!request.budget().has_max_results()) {
+      request.mutable_budget()->set_max_results(1);
+    }
+    return RunScenarioBatch(problems, request);
   }
   auto stub = v1::Planner::NewStub(MakeChannel());
   grpc::ClientContext context;

@@ -7,6 +7,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
+#include "core/maps/movingai.h"
 
 namespace kplan::client {
 namespace {
@@ -19,7 +20,7 @@ void DrawRoom(const v1::GridWorld& g, double x0, double y0, double cell,
       "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" "
       "fill=\"none\" stroke=\"#444\" stroke-width=\"1\"/>\n",
       x0, y0, cell * g.width(), cell * g.height());
-  for (const v1::Cell& c : g.obstacles()) {
+  for (const v1::Cell& c : BlockedCells(g)) {
     absl::StrAppendFormat(svg,
                           "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" "
                           "height=\"%.1f\" fill=\"#222\"/>\n",
@@ -58,6 +59,115 @@ void DrawPath(const Path& path, double x0, double y0, double cell,
 
 }  // namespace
 
+std::vector<v1::Cell> BlockedCells(const v1::GridWorld& g) {
+  std::vector<v1::Cell> out(g.obstacles().begin(), g.obstacles().end());
+  if (g.map().empty()) return out;
+  absl::StatusOr<GridMap> map = ParseMovingAiMap(g.map(), int64_t{1} << 40);
+  if (!map.ok()) return out;
+  for (const Cell& c : map->obstacles) {
+    v1::Cell& cell = out.emplace_back();
+    cell.set_x(c.x);
+    cell.set_y(c.y);
+  }
+  return out;
+}
+
+std::string SvgMap(const v1::GridWorld& g, const std::vector<Path>& paths,
+                   const std::vector<std::string>& titles,
+                   const Path& reference, const std::string& reference_title) {
+  static constexpr const char* kColours[] = {"#1f5fbf", "#d0312d", "#2e8b57",
+                                             "#8a2be2", "#ff8c00", "#008b8b"};
+  const int side = std::max({g.width(), g.height(), 1});
+  const double size = 720, cell = size / side, pad = 24;
+  const int entries = static_cast<int>(paths.size()) + !reference.empty();
+  const double legend = 16.0 * entries + 8;
+  std::string svg = absl::StrFormat(
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" "
+      "height=\"%.0f\" font-family=\"sans-serif\" font-size=\"12\">\n"
+      "<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n",
+      cell * g.width() + 2 * pad, cell * g.height() + 2 * pad + legend);
+  absl::StrAppendFormat(
+      &svg,
+      "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" "
+      "fill=\"none\" stroke=\"#444\" stroke-width=\"1\"/>\n",
+      pad, pad, cell * g.width(), cell * g.height());
+  // Runs of blocked cells per row: a 512 x 512 map stays a small file.
+  std::vector<std::vector<bool>> blocked(
+      std::max(g.height(), 0), std::vector<bool>(std::max(g.width(), 0)));
+  for (const v1::Cell& c : BlockedCells(g)) {
+    if (c.x() >= 1 && c.x() <= g.width() && c.y() >= 1 && c.y() <= g.height()) {
+      blocked[c.y() - 1][c.x() - 1] = true;
+    }
+  }
+  for (int y = 0; y < g.height(); ++y) {
+    for (int x = 0; x < g.width();) {
+      if (!blocked[y][x]) {
+        ++x;
+        continue;
+      }
+      int end = x;
+      while (end < g.width() && blocked[y][end]) ++end;
+      absl::StrAppendFormat(&svg,
+                            "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" "
+                            "height=\"%.2f\" fill=\"#333\"/>\n",
+                            pad + cell * x, pad + cell * y, cell * (end - x),
+                            cell);
+      x = end;
+    }
+  }
+  for (const v1::Cell& c : g.goals()) {
+    absl::StrAppendFormat(&svg,
+                          "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"%.1f\" "
+                          "fill=\"#e8b400\"/>\n",
+                          pad + cell * (c.x() - 0.5),
+                          pad + cell * (c.y() - 0.5), std::max(3.0, cell));
+  }
+  auto polyline = [&](const Path& path, const std::string& colour,
+                      const char* dash) {
+    std::vector<std::string> points;
+    for (const v1::Cell& c : path) {
+      points.push_back(absl::StrFormat("%.1f,%.1f", pad + cell * (c.x() - 0.5),
+                                       pad + cell * (c.y() - 0.5)));
+    }
+    absl::StrAppendFormat(&svg,
+                          "<polyline points=\"%s\" fill=\"none\" stroke=\"%s\" "
+                          "stroke-width=\"%.1f\" stroke-linejoin=\"round\" "
+                          "stroke-dasharray=\"%s\" opacity=\"0.85\"/>\n",
+                          absl::StrJoin(points, " "), colour,
+                          std::clamp(cell / 2, 1.5, 4.0), dash);
+  };
+  double ly = pad + cell * g.height() + 18;
+  auto legend_entry = [&](const std::string& colour, const char* dash,
+                          const std::string& title) {
+    absl::StrAppendFormat(
+        &svg,
+        "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" "
+        "stroke=\"%s\" stroke-width=\"3\" stroke-dasharray=\"%s\"/>"
+        "<text x=\"%.1f\" y=\"%.1f\">%s</text>\n",
+        pad, ly - 4, pad + 24, ly - 4, colour, dash, pad + 30, ly, title);
+    ly += 16;
+  };
+  if (!reference.empty()) {
+    polyline(reference, "#777", "6 4");
+    legend_entry("#777", "6 4", reference_title);
+  }
+  for (size_t i = 0; i < paths.size(); ++i) {
+    const std::string colour = kColours[i % std::size(kColours)];
+    polyline(paths[i], colour, "none");
+    legend_entry(colour, "none",
+                 i < titles.size() ? titles[i] : absl::StrCat(i + 1));
+  }
+  if (!paths.empty() && !paths[0].empty()) {
+    absl::StrAppendFormat(&svg,
+                          "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"%.1f\" "
+                          "fill=\"#1f5fbf\"/>\n",
+                          pad + cell * (paths[0][0].x() - 0.5),
+                          pad + cell * (paths[0][0].y() - 0.5),
+                          std::max(3.0, cell));
+  }
+  return svg + "</svg>\n";
+}
+
 std::string AsciiRoom(const v1::GridWorld& g, const Path& path) {
   std::vector<std::string> rows(std::max(g.height(), 0),
                                 std::string(std::max(g.width(), 0), '.'));
@@ -67,7 +177,7 @@ std::string AsciiRoom(const v1::GridWorld& g, const Path& path) {
       rows[c.y() - 1][c.x() - 1] = ch;
     }
   };
-  for (const v1::Cell& c : g.obstacles()) put(c, '#');
+  for (const v1::Cell& c : BlockedCells(g)) put(c, '#');
   for (size_t i = 0; i < path.size(); ++i) {
     put(path[i], static_cast<char>('0' + i % 10));
   }

@@ -15,10 +15,22 @@ namespace kplan::client {
 
 using Path = std::vector<v1::Cell>;
 
+// The room's blocked cells: its obstacles, or a map's blocked cells (none
+// if the map does not parse: the server has checked it).
+std::vector<v1::Cell> BlockedCells(const v1::GridWorld& grid);
+
 // The room, '.' free, '#' obstacle, 'G' goal, 'S' start (the path's first
 // cell, or the room's start without a path), and the path drawn with the
 // step index (mod 10) of its last visit to each cell.
 std::string AsciiRoom(const v1::GridWorld& grid, const Path& path);
+
+// One large panel for a map: blocked cells filled (one rectangle per run of
+// a row), the goals, and every path on top in its own colour with its
+// title in a legend; `reference` (may be empty), the plain planner's path,
+// is drawn dashed under them with `reference_title`.
+std::string SvgMap(const v1::GridWorld& grid, const std::vector<Path>& paths,
+                   const std::vector<std::string>& titles,
+                   const Path& reference, const std::string& reference_title);
 
 // Small multiples: one panel per path with its title.
 std::string SvgTrajectories(const v1::GridWorld& grid,

@@ -46,7 +46,11 @@ ABSL_FLAG(std::string, goal, "",
 ABSL_FLAG(std::string, start, "", "Start cell X,Y of the room (default 1,1)");
 ABSL_FLAG(std::string, obstacles, "", "Obstacle cells: X,Y;X,Y;...");
 ABSL_FLAG(std::optional<int>, horizon, std::nullopt,
-          "Horizon T >= 0 (actions a_0..a_T)");
+          "Horizon T >= 0 (actions a_0..a_T); default for a room without a "
+          "preset (a --map too): the shortest path's moves - 1");
+ABSL_FLAG(std::string, map, "",
+          "A MovingAI .map file: the room's size and blocked cells (with "
+          "--start X,Y and --goal X,Y, 1-based, x = column, y = row)");
 
 ABSL_FLAG(std::optional<int64_t>, k, std::nullopt,
           "cops, plan, loadtest: sequences to find, >= 1 (default 30)");
@@ -148,6 +152,7 @@ absl::Status ApplyGridFlags(v1::Automaton* automaton) {
                    !absl::GetFlag(FLAGS_goal).empty() ||
                    !absl::GetFlag(FLAGS_start).empty() ||
                    !absl::GetFlag(FLAGS_obstacles).empty() ||
+                   !absl::GetFlag(FLAGS_map).empty() ||
                    absl::GetFlag(FLAGS_horizon).has_value();
   if (!any) return absl::OkStatus();
   v1::GridWorld* grid = automaton->mutable_grid();
@@ -214,6 +219,11 @@ absl::Status ApplyGridFlags(v1::Automaton* automaton) {
       return s;
     }
   }
+  if (const std::string path = absl::GetFlag(FLAGS_map); !path.empty()) {
+    absl::StatusOr<std::string> text = ReadMapFile(path);
+    if (!text.ok()) return text.status();
+    grid->set_map(*std::move(text));
+  }
   if (!absl::GetFlag(FLAGS_obstacles).empty()) {
     absl::StatusOr<std::vector<v1::Cell>> cells =
         ParseCells("obstacles", absl::GetFlag(FLAGS_obstacles));
@@ -222,6 +232,17 @@ absl::Status ApplyGridFlags(v1::Automaton* automaton) {
     for (const v1::Cell& c : *cells) *grid->add_obstacles() = c;
   }
   return SetIfGiven(FLAGS_horizon, 0, [grid](int v) { grid->set_horizon(v); });
+}
+
+absl::StatusOr<std::string> ReadMapFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--map ", path, ": cannot open the file"));
+  }
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
 }
 
 absl::Status ApplyBudgetFlags(v1::SearchBudget* budget) {

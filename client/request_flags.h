@@ -24,10 +24,13 @@ namespace kplan::client {
 absl::Status ApplyEstimatorFlags(v1::Estimator* estimator);
 
 // Builds or amends the automaton from --preset, --grid, --width, --height,
-// --actions, --goal, --start, --obstacles, --horizon. OK and unchanged if
-// none is given. --goal corner|center sets GridWorld.goal_position: the
+// --actions, --goal, --start, --obstacles, --map, --horizon. OK and unchanged
+// if none is given. --goal corner|center sets GridWorld.goal_position: the
 // server places the goal in the room it builds.
 absl::Status ApplyGridFlags(v1::Automaton* automaton);
+
+// The content of a .map file (the server parses it); the error names --map.
+absl::StatusOr<std::string> ReadMapFile(const std::string& path);
 
 // --k, --max_nodes, --max_memory_bytes.
 absl::Status ApplyBudgetFlags(v1::SearchBudget* budget);

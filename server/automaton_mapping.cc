@@ -3,6 +3,9 @@
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
+#include "core/maps/grid_paths.h"
+#include "core/maps/movingai.h"
 #include "google/protobuf/io/coded_stream.h"
 #include "google/protobuf/io/zero_copy_stream_impl_lite.h"
 #include "server/enum_check.h"
@@ -14,19 +17,23 @@ absl::Status Prefixed(const absl::Status& s, absl::string_view prefix) {
   return absl::Status(s.code(), absl::StrCat(prefix, s.message()));
 }
 
-absl::Status CheckSize(int64_t states, int64_t actions, int64_t horizon,
+// The cap counts what is stored: |S| * |A| entries per layer, one layer for
+// a stationary automaton (every grid world), T + 1 otherwise. (What the
+// horizon costs beyond that, the DP's |S| * (T + 2) values, is charged to
+// the request's memory budget.)
+absl::Status CheckSize(int64_t states, int64_t actions, int64_t layers,
                        const ServerLimits& limits, absl::string_view where) {
-  if (states <= 0 || actions <= 0 || horizon < 0) return absl::OkStatus();
+  if (states <= 0 || actions <= 0 || layers <= 0) return absl::OkStatus();
   // The product of three request fields can overflow int64: multiply with a
   // check (an overflow is above any cap).
   int64_t size = 0;
   const bool overflow = __builtin_mul_overflow(states, actions, &size) ||
-                        __builtin_mul_overflow(size, horizon + 1, &size);
+                        __builtin_mul_overflow(size, layers, &size);
   if (overflow || size > limits.max_automaton_size) {
     return absl::InvalidArgumentError(absl::StrFormat(
-        "%s has |S| * |A| * (T + 1) = %d * %d * %d = %s; this server's limit "
+        "%s has |S| * |A| * layers = %d * %d * %d = %s; this server's limit "
         "(--max_automaton_size) is %d",
-        where, states, actions, horizon + 1,
+        where, states, actions, layers,
         overflow ? std::string("more than 2^63") : absl::StrCat(size),
         limits.max_automaton_size));
   }
@@ -54,7 +61,7 @@ Cell ToCore(const v1::Cell& c) { return Cell{c.x(), c.y()}; }
 absl::StatusOr<ResolvedAutomaton> ResolveInline(
     const v1::InlineAutomaton& proto, const ServerLimits& limits) {
   if (absl::Status s = CheckSize(proto.num_states(), proto.action_names_size(),
-                                 proto.horizon(), limits, "automaton.inline");
+                                 proto.next_size(), limits, "automaton.inline");
       !s.ok()) {
     return s;
   }
@@ -111,7 +118,52 @@ v1::GridWorld ToProto(const GridSpec& spec) {
   return out;
 }
 
-absl::StatusOr<GridSpec> ToGridSpec(const v1::GridWorld& proto) {
+v1::GridWorld GridAsBuilt(const ResolvedAutomaton& automaton) {
+  v1::GridWorld out = ToProto(*automaton.grid);
+  if (automaton.map != nullptr) {
+    out.clear_obstacles();
+    out.set_map(*automaton.map);
+  }
+  return out;
+}
+
+namespace {
+
+// A map gives the room's size and its obstacles; nothing else may.
+absl::Status CheckMapFields(const v1::GridWorld& proto) {
+  std::vector<std::string> also;
+  if (proto.preset() != v1::GRID_PRESET_UNSPECIFIED) also.push_back("preset");
+  if (proto.has_size()) also.push_back("size");
+  if (proto.has_width()) also.push_back("width");
+  if (proto.has_height()) also.push_back("height");
+  if (proto.obstacles_size() > 0) also.push_back("obstacles");
+  if (also.empty()) return absl::OkStatus();
+  return absl::InvalidArgumentError(absl::StrFormat(
+      "automaton.grid.map gives the room's size and obstacles; do not set "
+      "automaton.grid.%s too",
+      absl::StrJoin(also, ", automaton.grid.")));
+}
+
+// T = d - 1 for the fewest moves d from the start to a goal.
+absl::Status SetShortestHorizon(GridSpec& spec, int* shortest_moves) {
+  absl::StatusOr<int> d = ShortestPathMoves(spec);
+  if (!d.ok()) return Prefixed(d.status(), "automaton.grid: ");
+  if (*d == 0) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "automaton.grid.start (%d,%d) is a goal, so a shortest path has no "
+        "moves and there is no default horizon; set automaton.grid.horizon",
+        spec.start.x, spec.start.y));
+  }
+  spec.horizon = *d - 1;
+  if (shortest_moves != nullptr) *shortest_moves = *d;
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+absl::StatusOr<GridSpec> ToGridSpec(const v1::GridWorld& proto,
+                                    const ServerLimits& limits,
+                                    int* shortest_moves) {
   if (absl::Status s = CheckEnum(proto.preset(), "automaton.grid.preset");
       !s.ok()) {
     return s;
@@ -126,6 +178,13 @@ absl::StatusOr<GridSpec> ToGridSpec(const v1::GridWorld& proto) {
     return s;
   }
   const GridActions actions = ToCore(proto.actions());
+  if (!proto.map().empty()) {
+    if (absl::Status s = CheckMapFields(proto); !s.ok()) return s;
+    if (!proto.has_start()) {
+      return absl::InvalidArgumentError(
+          "automaton.grid.start is required with automaton.grid.map");
+    }
+  }
   GridSpec spec;
   switch (proto.preset()) {
     case v1::GRID_PRESET_UNSPECIFIED:
@@ -148,6 +207,19 @@ absl::StatusOr<GridSpec> ToGridSpec(const v1::GridWorld& proto) {
       break;
   }
   spec.actions = actions;
+  if (!proto.map().empty()) {
+    // The stored-size cap bounds the cells before a row is read.
+    const int moves = GridActionCount(actions);
+    absl::StatusOr<GridMap> map = ParseMovingAiMap(
+        proto.map(), limits.max_automaton_size / moves,
+        absl::StrFormat("this server's --max_automaton_size = %d over %d "
+                        "actions",
+                        limits.max_automaton_size, moves));
+    if (!map.ok()) return Prefixed(map.status(), "automaton.grid.");
+    spec.width = map->width;
+    spec.height = map->height;
+    spec.obstacles = std::move(map->obstacles);
+  }
   if (proto.has_size()) spec.width = spec.height = proto.size();
   if (proto.has_width()) spec.width = proto.width();
   if (proto.has_height()) spec.height = proto.height();
@@ -173,22 +245,33 @@ absl::StatusOr<GridSpec> ToGridSpec(const v1::GridWorld& proto) {
   for (const v1::Cell& c : proto.obstacles()) {
     spec.obstacles.push_back(ToCore(c));
   }
+  if (absl::Status s = CheckSize(int64_t{spec.width} * spec.height,
+                                 GridActionCount(spec.actions), /*layers=*/1,
+                                 limits, "automaton.grid");
+      !s.ok()) {
+    return s;
+  }
   if (proto.has_horizon()) {
     spec.horizon = proto.horizon();
   } else if (proto.preset() == v1::GRID_PRESET_UNSPECIFIED) {
-    return absl::InvalidArgumentError(
-        "automaton.grid.horizon is required without a preset");
+    // The room must be valid before it is searched: the same checks, and
+    // messages, as building it.
+    if (absl::Status s = GridBlockedCells(spec).status(); !s.ok()) {
+      return Prefixed(s, "automaton.grid.");
+    }
+    if (absl::Status s = SetShortestHorizon(spec, shortest_moves); !s.ok()) {
+      return s;
+    }
   }
   return spec;
 }
 
 namespace {
 
-// Cells of the room that are obstacles, index = state.
+// Cells of the room that are obstacles, index = state. REQUIRES: the grid
+// was built (so it is valid).
 std::vector<bool> BlockedCells(const GridSpec& grid) {
-  std::vector<bool> blocked(static_cast<size_t>(grid.width) * grid.height);
-  for (const Cell& o : grid.obstacles) blocked[GridState(grid, o)] = true;
-  return blocked;
+  return GridBlockedCells(grid).value_or(std::vector<bool>());
 }
 
 absl::StatusOr<int64_t> CellState(const ResolvedAutomaton& automaton,
@@ -295,21 +378,23 @@ absl::StatusOr<ResolvedAutomaton> ResolveAutomaton(const v1::Automaton& proto,
       out = ResolveInline(proto.inline_(), limits);
       break;
     case v1::Automaton::kGrid: {
-      absl::StatusOr<GridSpec> spec = ToGridSpec(proto.grid());
+      int shortest_moves = -1;
+      absl::StatusOr<GridSpec> spec =
+          ToGridSpec(proto.grid(), limits, &shortest_moves);
       if (!spec.ok()) return spec.status();
-      if (absl::Status s = CheckSize(int64_t{spec->width} * spec->height,
-                                     GridActionCount(spec->actions),
-                                     spec->horizon, limits, "automaton.grid");
-          !s.ok()) {
-        return s;
-      }
       absl::StatusOr<Automaton> automaton = MakeGridWorld(*spec);
       if (!automaton.ok()) {
         return Prefixed(automaton.status(), "automaton.grid.");
       }
-      out = ResolvedAutomaton{
-          std::make_shared<const Automaton>(*std::move(automaton)),
-          *std::move(spec), ""};
+      ResolvedAutomaton resolved;
+      resolved.automaton =
+          std::make_shared<const Automaton>(*std::move(automaton));
+      resolved.grid = *std::move(spec);
+      if (!proto.grid().map().empty()) {
+        resolved.map = std::make_shared<const std::string>(proto.grid().map());
+      }
+      resolved.shortest_moves = shortest_moves;
+      out = std::move(resolved);
       break;
     }
     case v1::Automaton::KIND_NOT_SET:

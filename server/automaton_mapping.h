@@ -25,6 +25,12 @@ struct ResolvedAutomaton {
   std::shared_ptr<const Automaton> automaton;
   // Set for grid worlds, to report cells.
   std::optional<GridSpec> grid;
+  // For grid worlds given as a MovingAI map: the map text as given, echoed
+  // in responses instead of the obstacle list.
+  std::shared_ptr<const std::string> map;
+  // For grid worlds: d, the fewest moves from the grid's start to a goal,
+  // when it was computed (the default horizon is d - 1); -1 otherwise.
+  int shortest_moves = -1;
   // Identifies the automaton's content (deterministic serialization of the
   // request message), for caches.
   std::string content_key;
@@ -33,8 +39,12 @@ struct ResolvedAutomaton {
 absl::StatusOr<ResolvedAutomaton> ResolveAutomaton(const v1::Automaton& proto,
                                                    const ServerLimits& limits);
 
-// The grid spec a GridWorld message describes (preset plus overrides).
-absl::StatusOr<GridSpec> ToGridSpec(const v1::GridWorld& proto);
+// The grid spec a GridWorld message describes (preset plus overrides, or a
+// map), checked against the server's size cap before it is built; without
+// a horizon and a preset, T = d - 1 (d is stored in *shortest_moves).
+absl::StatusOr<GridSpec> ToGridSpec(const v1::GridWorld& proto,
+                                    const ServerLimits& limits,
+                                    int* shortest_moves);
 
 // The start state a request asks for: `state` (a state index, when set) or,
 // for grid worlds, `cell` (when set); neither: the automaton's start. The
@@ -62,6 +72,9 @@ void AppendStateCells(const GridSpec& grid,
 v1::Cell ToProto(Cell cell);
 // The grid as built: every field explicit, no preset.
 v1::GridWorld ToProto(const GridSpec& spec);
+// The grid as built for a response: ToProto(*automaton.grid), with the map
+// as given instead of the obstacles for a map. REQUIRES: automaton.grid.
+v1::GridWorld GridAsBuilt(const ResolvedAutomaton& automaton);
 
 }  // namespace kplan::server
 

@@ -7,6 +7,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/time/clock.h"
+#include "core/maps/grid_paths.h"
 #include "core/planning/objective_bounds.h"
 #include "core/planning/plan_search.h"
 #include "server/admission.h"
@@ -125,8 +126,8 @@ absl::StatusOr<ValidSearch> ValidateSearch(ServerState& state,
     return s;
   }
   if (absl::Status s = CheckResponseBytes(
-          512 + ActionNamesBytes(m) + GridBytes(out.automaton.grid),
-          state.limits, "the Summary", "the action names or the room");
+          512 + ActionNamesBytes(m) + GridBytes(out.automaton), state.limits,
+          "the Summary", "the action names or the room");
       !s.ok()) {
     return s;
   }
@@ -155,10 +156,48 @@ absl::StatusOr<ValidSearch> ValidateSearch(ServerState& state,
 
 grpc::Status Refused(const absl::Status& status) { return ToGrpc(status); }
 
+// The path a plain breadth-first search finds from the search's start, as a
+// run of the automaton with its complexity; only where the optimal runs are
+// the shortest paths, so that it is one of the sequences COPS ranks.
+absl::StatusOr<PlanResult> BfsPath(const ValidSearch& valid) {
+  const ResolvedAutomaton& resolved = valid.automaton;
+  const Automaton& m = *resolved.automaton;
+  if (!resolved.grid.has_value()) {
+    return absl::InvalidArgumentError(
+        "include_bfs_path needs a grid world (automaton.grid), got an inline "
+        "automaton");
+  }
+  GridSpec grid = *resolved.grid;
+  grid.start = GridCell(grid, valid.options.start_state);
+  absl::StatusOr<std::vector<int>> actions = BfsPathActions(grid);
+  if (!actions.ok()) return actions.status();
+  if (static_cast<int>(actions->size()) != m.steps()) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "include_bfs_path needs runs as long as a shortest path: from "
+        "(%d,%d) a shortest path has %d moves, but automaton.grid.horizon = "
+        "%d gives runs of %d actions; leave the horizon unset (it is then "
+        "d - 1)",
+        grid.start.x, grid.start.y, actions->size(), m.horizon(), m.steps()));
+  }
+  PlanResult out;
+  out.actions = *std::move(actions);
+  absl::StatusOr<double> reward =
+      m.Run(valid.options.start_state, out.actions, &out.states);
+  if (!reward.ok()) return reward.status();
+  out.reward = *reward;
+  out.objective = *reward;
+  const std::vector<Symbol> symbols(out.actions.begin(), out.actions.end());
+  absl::StatusOr<double> bits = valid.estimator.estimator->Estimate(symbols);
+  if (!bits.ok()) return bits.status();
+  out.complexity = *bits;
+  return out;
+}
+
 // Admits a validated search, builds it from the caches and streams it.
 template <typename Response>
 grpc::Status RunSearch(ServerState& state, grpc::ServerContext* context,
                        ValidSearch& valid, bool include_action_names,
+                       const PlanResult* bfs_path,
                        grpc::ServerWriter<Response>* writer, RequestLog& log,
                        const char* method) {
   const Automaton& m = *valid.automaton.automaton;
@@ -192,7 +231,8 @@ grpc::Status RunSearch(ServerState& state, grpc::ServerContext* context,
   log.Add("states", valid.automaton.automaton->num_states());
   log.Add("horizon", valid.automaton.automaton->horizon());
   return StreamSearch(context, **search, valid.interval, valid.automaton,
-                      include_action_names, writer, log, state.metrics, method);
+                      include_action_names, bfs_path, writer, log,
+                      state.metrics, method);
 }
 
 }  // namespace
@@ -211,7 +251,7 @@ grpc::Status HandleSolveOptimal(ServerState& state,
   const Automaton& m = *automaton->automaton;
   const int64_t states = m.num_states();
   if (absl::Status s = CheckResponseBytes(
-          256 + GridBytes(automaton->grid) +
+          256 + GridBytes(*automaton) +
               (request.include_values()
                    ? states * (9 + (automaton->grid ? kCellBytes : 0))
                    : 0) +
@@ -224,9 +264,17 @@ grpc::Status HandleSolveOptimal(ServerState& state,
       !s.ok()) {
     return ToGrpc(s);
   }
-  // No search slot (a DP is bounded by --max_automaton_size), but its memory
-  // is reserved like any request's.
+  // No search slot, but its memory is reserved like any request's and held
+  // to the per-request cap (a stationary automaton's horizon is bounded by
+  // the DP's memory, not by --max_automaton_size).
   const int64_t dp_bytes = DpSolution::BytesFor(m.num_states(), m.horizon());
+  if (AutomatonBytes(m) + dp_bytes > state.limits.max_memory_bytes) {
+    return ToGrpc(absl::InvalidArgumentError(absl::StrFormat(
+        "the automaton and its dynamic programming would take %d bytes, more "
+        "than this server's --max_memory_bytes = %d; shrink the automaton or "
+        "its horizon",
+        AutomatonBytes(m) + dp_bytes, state.limits.max_memory_bytes)));
+  }
   absl::StatusOr<std::unique_ptr<Admission>> admission =
       Admission::Admit(state, context, AutomatonBytes(m) + dp_bytes, dp_bytes,
                        /*max_nodes=*/0, /*slot=*/false);
@@ -254,7 +302,7 @@ grpc::Status HandleSolveOptimal(ServerState& state,
     }
   }
   if (automaton->grid.has_value()) {
-    *response->mutable_grid() = ToProto(*automaton->grid);
+    *response->mutable_grid() = GridAsBuilt(*automaton);
     *response->mutable_start_cell() = ToProto(GridCell(*automaton->grid, s0));
     if (request.include_values()) {
       AppendStateCells(*automaton->grid, response->mutable_state_cells());
@@ -284,8 +332,25 @@ grpc::Status HandleCops(ServerState& state, grpc::ServerContext* context,
                    request.progress_interval_ms(), mode, 0.0,
                    request.include_action_names()});
   if (!valid.ok()) return ToGrpc(valid.status());
+  std::optional<PlanResult> bfs_path;
+  if (request.include_bfs_path()) {
+    absl::StatusOr<PlanResult> path = BfsPath(*valid);
+    if (!path.ok()) return ToGrpc(path.status());
+    if (absl::Status s = CheckResponseBytes(
+            512 + ActionNamesBytes(*valid->automaton.automaton) +
+                GridBytes(valid->automaton) +
+                RunBytes(*valid->automaton.automaton, /*grid=*/true,
+                         request.include_action_names()),
+            state.limits, "the Summary with bfs_path",
+            "the map or leave include_bfs_path unset");
+        !s.ok()) {
+      return ToGrpc(s);
+    }
+    bfs_path = *std::move(path);
+  }
   return RunSearch(state, context, *valid, request.include_action_names(),
-                   writer, log, "Cops");
+                   bfs_path.has_value() ? &*bfs_path : nullptr, writer, log,
+                   "Cops");
 }
 
 grpc::Status HandlePlan(ServerState& state, grpc::ServerContext* context,
@@ -302,7 +367,7 @@ grpc::Status HandlePlan(ServerState& state, grpc::ServerContext* context,
   if (!valid.ok()) return ToGrpc(valid.status());
   log.Add("beta", absl::StrCat(request.beta()));
   return RunSearch(state, context, *valid, request.include_action_names(),
-                   writer, log, "Plan");
+                   /*bfs_path=*/nullptr, writer, log, "Plan");
 }
 
 }  // namespace kplan::server

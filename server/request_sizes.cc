@@ -39,9 +39,9 @@ int64_t RunBytes(const Automaton& automaton, bool grid, bool names) {
   return bytes;
 }
 
-int64_t GridBytes(const std::optional<GridSpec>& grid) {
-  if (!grid.has_value()) return 0;
-  return static_cast<int64_t>(ToProto(*grid).ByteSizeLong());
+int64_t GridBytes(const ResolvedAutomaton& automaton) {
+  if (!automaton.grid.has_value()) return 0;
+  return static_cast<int64_t>(GridAsBuilt(automaton).ByteSizeLong());
 }
 
 absl::Status CheckResponseBytes(int64_t bytes, const ServerLimits& limits,

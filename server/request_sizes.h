@@ -11,6 +11,7 @@
 #include "absl/status/status.h"
 #include "core/automaton/automaton.h"
 #include "core/automaton/grid_world.h"
+#include "server/automaton_mapping.h"
 #include "server/server_limits.h"
 
 namespace kplan::server {
@@ -29,7 +30,7 @@ int64_t ActionNamesBytes(const Automaton& automaton);
 int64_t RunBytes(const Automaton& automaton, bool grid, bool names);
 
 // Bytes of the grid message (the room as built), 0 without a grid.
-int64_t GridBytes(const std::optional<GridSpec>& grid);
+int64_t GridBytes(const ResolvedAutomaton& automaton);
 
 // INVALID_ARGUMENT if `bytes` exceeds limits.max_response_bytes: the
 // response `what` would be too large ("..., reduce <remedy>").

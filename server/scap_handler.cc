@@ -178,7 +178,7 @@ absl::StatusOr<ValidScap> Validate(const ServerState& state,
 
   const bool grid = out.automaton.grid.has_value();
   const int64_t result_bytes =
-      512 + GridBytes(out.automaton.grid) + ActionNamesBytes(m) +
+      512 + GridBytes(out.automaton) + ActionNamesBytes(m) +
       int64_t{stages} * 20 +
       (request.include_values()
            ? int64_t{m.num_states()} * (9 + (grid ? kCellBytes : 0))
@@ -309,7 +309,7 @@ grpc::Status HandleScap(ServerState& state, grpc::ServerContext* context,
     plan->set_objective(extracted->objective);
   }
   if (valid->automaton.grid.has_value()) {
-    *result->mutable_grid() = ToProto(*valid->automaton.grid);
+    *result->mutable_grid() = GridAsBuilt(valid->automaton);
     if (request.include_values()) {
       AppendStateCells(*valid->automaton.grid, result->mutable_state_cells());
     }

@@ -14,6 +14,7 @@
 // stopped); the status is OK for budget stops too (see FinalStatus).
 // kplan_nodes_expanded_total{method} grows at every progress tick, so a
 // scrape shows a running search advance (or stall on a slow reader).
+// `bfs_path` (may be null) goes into the Summary as bfs_path.
 #ifndef KPLAN_SERVER_SEARCH_STREAM_H_
 #define KPLAN_SERVER_SEARCH_STREAM_H_
 
@@ -33,7 +34,7 @@ template <typename Response>
 grpc::Status StreamSearch(grpc::ServerContext* context, PlanSearch& search,
                           absl::Duration interval,
                           const ResolvedAutomaton& automaton,
-                          bool include_action_names,
+                          bool include_action_names, const PlanResult* bfs_path,
                           grpc::ServerWriter<Response>* writer, RequestLog& log,
                           Metrics* metrics, const char* method) {
   absl::Time next_progress = absl::Now() + interval;
@@ -86,12 +87,16 @@ grpc::Status StreamSearch(grpc::ServerContext* context, PlanSearch& search,
     summary->set_start_state(static_cast<int32_t>(search.start_state()));
     summary->set_bytes_per_node(static_cast<int64_t>(search.bytes_per_node()));
     if (automaton.grid.has_value()) {
-      *summary->mutable_grid() = ToProto(*automaton.grid);
+      *summary->mutable_grid() = GridAsBuilt(automaton);
       *summary->mutable_start_cell() =
           ToProto(GridCell(*automaton.grid, search.start_state()));
     }
     for (const std::string& name : automaton.automaton->action_names()) {
       summary->add_action_names(name);
+    }
+    if (bfs_path != nullptr) {
+      FillSolution(*bfs_path, *automaton.automaton, automaton.grid,
+                   include_action_names, summary->mutable_bfs_path());
     }
     writer->Write(event);
   }

@@ -97,7 +97,8 @@ absl::StatusOr<int> ParseSize(absl::string_view keyword,
 
 // "type octile", then "height H" and "width W" in either order, each once,
 // then "map". Leaves `in` at the first row.
-absl::Status ParseHeader(LineReader& in, int64_t max_cells, GridMap& map) {
+absl::Status ParseHeader(LineReader& in, int64_t max_cells,
+                         absl::string_view cap_source, GridMap& map) {
   absl::string_view line;
   const bool read = in.Next(line);
   const std::vector<absl::string_view> type =
@@ -152,10 +153,13 @@ absl::Status ParseHeader(LineReader& in, int64_t max_cells, GridMap& map) {
       if (max_cells < 1 || map.width > max_cells / map.height) {
         return LineError(
             "map", i,
-            absl::StrFormat("width * height must be <= %d (max_cells), got %d "
-                            "* %d = %d cells",
-                            max_cells, map.width, map.height,
-                            int64_t{map.width} * map.height));
+            absl::StrFormat(
+                "width * height must be <= %d%s, got %d * %d = %d "
+                "cells",
+                max_cells,
+                cap_source.empty() ? std::string()
+                                   : absl::StrCat(" (", cap_source, ")"),
+                map.width, map.height, int64_t{map.width} * map.height));
       }
     }
   }
@@ -179,10 +183,12 @@ absl::Status ScenField(size_t line, const char* name, absl::string_view value,
 }  // namespace
 
 absl::StatusOr<GridMap> ParseMovingAiMap(absl::string_view text,
-                                         int64_t max_cells) {
+                                         int64_t max_cells,
+                                         absl::string_view cap_source) {
   LineReader in(text);
   GridMap map;
-  if (absl::Status s = ParseHeader(in, max_cells, map); !s.ok()) return s;
+  if (absl::Status s = ParseHeader(in, max_cells, cap_source, map); !s.ok())
+    return s;
   const size_t width = static_cast<size_t>(map.width);
   for (int y = 1; y <= map.height; ++y) {
     const size_t i = in.next_index();

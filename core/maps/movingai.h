@@ -41,9 +41,11 @@ struct GridMap {
 };
 
 // `max_cells` caps width * height, checked from the header before any row
-// is read (a larger map is INVALID_ARGUMENT naming both sizes and the cap).
+// is read (a larger map is INVALID_ARGUMENT naming both sizes and the cap,
+// and `cap_source`, where the cap comes from, when given).
 absl::StatusOr<GridMap> ParseMovingAiMap(absl::string_view text,
-                                         int64_t max_cells);
+                                         int64_t max_cells,
+                                         absl::string_view cap_source = "");
 
 struct Scenario {
   int line = 0;  // 1-based line in the .scen file

@@ -177,14 +177,17 @@ TEST(MovingAiMapTest, MaxCellsIsCheckedFromTheHeader) {
   const std::string rows = "....\n....\n....\n";
   EXPECT_TRUE(ParseMovingAiMap(map + rows, 12).ok());
   EXPECT_EQ(MapError(map + rows, 11),
-            "map line 3: width * height must be <= 11 (max_cells), got 4 * 3 "
-            "= 12 cells");
+            "map line 3: width * height must be <= 11, got 4 * 3 = 12 cells");
+  EXPECT_EQ(
+      ParseMovingAiMap(map + rows, 11, "the caller's cap").status().message(),
+      "map line 3: width * height must be <= 11 (the caller's cap), got "
+      "4 * 3 = 12 cells");
   // Refused from the header alone: the rows are never read.
   EXPECT_EQ(
       MapError("type octile\nwidth 2147483647\nheight 2147483647\nmap\n", kCap),
-      "map line 3: width * height must be <= 1048576 (max_cells), got "
+      "map line 3: width * height must be <= 1048576, got "
       "2147483647 * 2147483647 = 4611686014132420609 cells");
-  EXPECT_THAT(MapError(map + rows, 0), HasSubstr("must be <= 0 (max_cells)"));
+  EXPECT_THAT(MapError(map + rows, 0), HasSubstr("must be <= 0, got"));
 }
 
 TEST(MovingAiMapTest, FormatRoundTrips) {

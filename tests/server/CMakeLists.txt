@@ -6,6 +6,7 @@ kplan_add_test(server_test SOURCES
   bounded_request_test.cc
   estimate_complexity_test.cc
   invalid_spec_test.cc
+  maps_rpc_test.cc
   planning_rpc_test.cc
   scale_out_test.cc
   server_lifecycle_test.cc
@@ -45,3 +46,11 @@ target_compile_definitions(tls_test PRIVATE
   KPLAN_SERVER_BINARY="$<TARGET_FILE:kplan-server>"
   KPLAN_CLI_BINARY="$<TARGET_FILE:kplan>")
 add_dependencies(tls_test kplan-server kplan)
+
+# kplan cops --map / --scen end to end.
+kplan_add_test(cli_maps_test SOURCES cli_maps_test.cc
+  LIBS kplan_server_test_support kplan_proto)
+target_compile_definitions(cli_maps_test PRIVATE
+  KPLAN_SERVER_BINARY="$<TARGET_FILE:kplan-server>"
+  KPLAN_CLI_BINARY="$<TARGET_FILE:kplan>")
+add_dependencies(cli_maps_test kplan-server kplan)

@@ -85,16 +85,16 @@ std::vector<Case> Catalogue() {
        [](C& c, P&, S&) { c.mutable_automaton()->mutable_grid()->set_size(1); },
        kInvalid,
        {"automaton.grid.size must be >= 2", "got 1"}},
-      {"grid without horizon",
+      {"grid without horizon whose start is its goal",
        Rpc::kCops,
        [](C& c, P&, S&) {
          auto* g = c.mutable_automaton()->mutable_grid();
          g->set_preset(v1::GRID_PRESET_UNSPECIFIED);
-         g->add_goals()->set_x(5);
-         g->mutable_goals(0)->set_y(5);
+         g->add_goals()->set_x(1);
+         g->mutable_goals(0)->set_y(1);
        },
        kInvalid,
-       {"automaton.grid.horizon is required"}},
+       {"automaton.grid.start (1,1) is a goal", "automaton.grid.horizon"}},
       {"goal outside the room",
        Rpc::kCops,
        [](C& c, P&, S&) {
@@ -134,20 +134,22 @@ std::vector<Case> Catalogue() {
        },
        kInvalid,
        {"automaton.grid", "max_automaton_size"}},
-      {"grid whose |S| |A| (T + 1) overflows 64 bits (found by fuzzing)",
+      {"grid of 4e12 cells (its |S| |A| (T + 1) overflowed 64 bits before "
+       "the cap counted stored layers; found by fuzzing)",
        Rpc::kSolve,
        [](C& c, P&, S&) {
          c.mutable_automaton()->mutable_grid()->set_size(2000000);
        },
        kInvalid,
-       {"automaton.grid", "more than 2^63", "max_automaton_size"}},
-      {"huge horizon",
+       {"automaton.grid", "4000000000000", "max_automaton_size"}},
+      {"huge horizon: a stationary grid stores one layer, but its DP would "
+       "not fit the memory cap",
        Rpc::kSolve,
        [](C& c, P&, S&) {
          c.mutable_automaton()->mutable_grid()->set_horizon(1000000000);
        },
        kInvalid,
-       {"max_automaton_size", "1000000001"}},
+       {"dynamic programming", "--max_memory_bytes"}},
       {"inline: no states",
        Rpc::kCops,
        [](C& c, P&, S&) {
