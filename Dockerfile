@@ -14,11 +14,13 @@ RUN ./tools/install-deps.sh build-only && rm -rf /var/lib/apt/lists/*
 COPY . .
 # The install step's "runtime" component (kplan-server, kplan and the
 # shipped tables) and its "tools" component (kplan-ctm, which the sharded
-# table build in deploy/k8s/ctm-build runs from this image), staged in
+# table build in deploy/k8s/ctm-build runs from this image, and
+# kplan-mapgen, which makes maps to plan on), staged in
 # /stage: bin/ and share/kplan/ctm/.
 RUN cmake -S . -B /build -DCMAKE_BUILD_TYPE=Release \
       -DKPLAN_BUILD_TESTS=OFF -DKPLAN_BUILD_BENCH=OFF \
  && cmake --build /build -j "$(nproc)" --target kplan-server kplan kplan-ctm \
+      kplan-mapgen \
  && cmake --install /build --prefix /stage --component runtime --strip \
  && cmake --install /build --prefix /stage --component tools --strip
 

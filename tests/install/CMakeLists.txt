@@ -10,9 +10,11 @@ kplan_add_test(table_dirs_test SOURCES table_dirs_test.cc
 
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
 set(install_binaries kplan-server kplan)
-if(TARGET kplan-ctm)
-  list(APPEND install_binaries kplan-ctm)
-endif()
+foreach(tool kplan-ctm kplan-mapgen)
+  if(TARGET ${tool})
+    list(APPEND install_binaries ${tool})
+  endif()
+endforeach()
 list(JOIN install_binaries "," install_binaries)
 add_test(NAME install_relocated
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/install_test.py
