@@ -8,13 +8,18 @@ namespace kplan::server {
 
 absl::StatusOr<std::shared_ptr<const DpSolution>> CachedDp(
     ServerState& state, const ResolvedAutomaton& automaton,
-    WorkBudget& budget) {
+    bool keep_all_values, WorkBudget& budget) {
   return state.dp_cache.GetOrCompute(
-      CacheKey("dp").Add(automaton.content_key).str(), budget,
+      CacheKey("dp")
+          .Add(automaton.content_key)
+          .Add(keep_all_values ? "all-values" : "v0")
+          .str(),
+      budget,
       [&](WorkBudget& work)
           -> absl::StatusOr<std::shared_ptr<const DpSolution>> {
-        absl::StatusOr<DpSolution> dp =
-            DpSolution::Solve(*automaton.automaton, DpOptions{}, &work);
+        absl::StatusOr<DpSolution> dp = DpSolution::Solve(
+            *automaton.automaton, DpOptions{.keep_all_values = keep_all_values},
+            &work);
         if (!dp.ok()) return dp.status();
         return std::make_shared<const DpSolution>(*std::move(dp));
       },

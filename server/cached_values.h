@@ -20,8 +20,11 @@
 
 namespace kplan::server {
 
+// keep_all_values as in DpOptions, and part of the key: a DP without V_t for
+// t >= 1 (Cops, SolveOptimal) never reaches a caller that needs them (Plan).
 absl::StatusOr<std::shared_ptr<const DpSolution>> CachedDp(
-    ServerState& state, const ResolvedAutomaton& automaton, WorkBudget& budget);
+    ServerState& state, const ResolvedAutomaton& automaton,
+    bool keep_all_values, WorkBudget& budget);
 
 absl::StatusOr<std::shared_ptr<const CompletionBound>> CachedBound(
     ServerState& state, const ResolvedEstimator& estimator, uint32_t length,

@@ -62,6 +62,9 @@ absl::StatusOr<ResolvedEstimator> SearchEstimator(const ServerState& state,
   return resolved;
 }
 
+// Only the R - beta K search (Plan) reads V_t beyond t = 0.
+bool KeepAllValues(SearchMode mode) { return mode == SearchMode::kPsi; }
+
 // Everything a Cops or Plan request fixes, checked before it is admitted.
 struct ValidSearch {
   ResolvedAutomaton automaton;
@@ -135,7 +138,9 @@ absl::StatusOr<ValidSearch> ValidateSearch(ServerState& state,
   // and the search (so that the server's caps add up: concurrency x
   // --max_memory_bytes fits the bound).
   const int64_t fixed =
-      AutomatonBytes(m) + DpSolution::BytesFor(m.num_states(), m.horizon());
+      AutomatonBytes(m) + DpSolution::BytesFor(m.num_states(), m.horizon(),
+                                               m.num_actions(),
+                                               KeepAllValues(f.mode));
   if (fixed >= budget->max_memory_bytes) {
     return absl::InvalidArgumentError(absl::StrFormat(
         "budget.max_memory_bytes = %d (or the server's --max_memory_bytes "
@@ -201,9 +206,11 @@ grpc::Status RunSearch(ServerState& state, grpc::ServerContext* context,
                        grpc::ServerWriter<Response>* writer, RequestLog& log,
                        const char* method) {
   const Automaton& m = *valid.automaton.automaton;
+  const bool keep_all_values = KeepAllValues(valid.options.mode);
   absl::StatusOr<std::unique_ptr<Admission>> admission =
       Admission::Admit(state, context, valid.memory_bytes,
-                       DpSolution::BytesFor(m.num_states(), m.horizon()),
+                       DpSolution::BytesFor(m.num_states(), m.horizon(),
+                                            m.num_actions(), keep_all_values),
                        valid.options.budget.max_nodes);
   if (!admission.ok()) return Refused(admission.status());
   // Before the search is built, so the gauge drops only once its memory is
@@ -213,7 +220,7 @@ grpc::Status RunSearch(ServerState& state, grpc::ServerContext* context,
   SearchCaches caches;
   caches.chunk_pool = state.chunk_pool;
   absl::StatusOr<std::shared_ptr<const DpSolution>> dp =
-      CachedDp(state, valid.automaton, budget);
+      CachedDp(state, valid.automaton, keep_all_values, budget);
   if (!dp.ok()) return ToGrpc(dp.status());
   caches.dp = *dp;
   if (valid.options.mode != SearchMode::kCopsPaper) {
@@ -267,7 +274,10 @@ grpc::Status HandleSolveOptimal(ServerState& state,
   // No search slot, but its memory is reserved like any request's and held
   // to the per-request cap (a stationary automaton's horizon is bounded by
   // the DP's memory, not by --max_automaton_size).
-  const int64_t dp_bytes = DpSolution::BytesFor(m.num_states(), m.horizon());
+  // V_0 and the masks are all it reads.
+  const int64_t dp_bytes =
+      DpSolution::BytesFor(m.num_states(), m.horizon(), m.num_actions(),
+                           /*keep_all_values=*/false);
   if (AutomatonBytes(m) + dp_bytes > state.limits.max_memory_bytes) {
     return ToGrpc(absl::InvalidArgumentError(absl::StrFormat(
         "the automaton and its dynamic programming would take %d bytes, more "
@@ -279,8 +289,8 @@ grpc::Status HandleSolveOptimal(ServerState& state,
       Admission::Admit(state, context, AutomatonBytes(m) + dp_bytes, dp_bytes,
                        /*max_nodes=*/0, /*slot=*/false);
   if (!admission.ok()) return Refused(admission.status());
-  absl::StatusOr<std::shared_ptr<const DpSolution>> dp =
-      CachedDp(state, *automaton, (*admission)->budget());
+  absl::StatusOr<std::shared_ptr<const DpSolution>> dp = CachedDp(
+      state, *automaton, /*keep_all_values=*/false, (*admission)->budget());
   if (!dp.ok()) return ToGrpc(dp.status());
   const StateId s0 = static_cast<StateId>(*start);
   response->set_value((*dp)->Value(0, s0));

@@ -173,19 +173,23 @@ void InstanceCounters(benchmark::State& state, const Instance& in) {
   state.counters["states"] = in.automaton->num_states();
 }
 
-// The DP under the memory budget; null (with the reason in `why`) if it
-// does not fit or fails.
+// The DP under the memory budget as COPS needs it (masks and V_0, as the
+// server's Cops solves it); null (with the reason in `why`) if it does not
+// fit or fails.
 std::shared_ptr<const DpSolution> SolveDp(const Automaton& m, double* seconds,
                                           std::string* why) {
   WorkBudget budget(WorkLimits{.max_memory_bytes = kMemoryBudget});
   const absl::Time t0 = absl::Now();
-  absl::StatusOr<DpSolution> dp = DpSolution::Solve(m, {}, &budget);
+  absl::StatusOr<DpSolution> dp =
+      DpSolution::Solve(m, DpOptions{.keep_all_values = false}, &budget);
   *seconds = absl::ToDoubleSeconds(absl::Now() - t0);
   if (!dp.ok()) {
-    *why =
-        absl::StrFormat("DP needs %.0f MB > budget %.0f MB",
-                        DpSolution::BytesFor(m.num_states(), m.horizon()) / 1e6,
-                        kMemoryBudget / 1e6);
+    *why = absl::StrFormat(
+        "DP needs %.0f MB > budget %.0f MB",
+        DpSolution::BytesFor(m.num_states(), m.horizon(), m.num_actions(),
+                             /*keep_all_values=*/false) /
+            1e6,
+        kMemoryBudget / 1e6);
     return nullptr;
   }
   return std::make_shared<const DpSolution>(*std::move(dp));

@@ -1,7 +1,9 @@
 #include "core/planning/dynamic_programming.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "absl/status/status.h"
@@ -17,7 +19,9 @@ absl::StatusOr<DpSolution> DpSolution::Solve(const Automaton& automaton,
         "tolerance must be in [0, 1), got %g", options.tolerance));
   }
   if (absl::Status s = ChargeBudget(
-          budget, BytesFor(automaton.num_states(), automaton.horizon()),
+          budget,
+          BytesFor(automaton.num_states(), automaton.horizon(),
+                   automaton.num_actions(), options.keep_all_values),
           "dynamic programming");
       !s.ok()) {
     return s;
@@ -27,19 +31,55 @@ absl::StatusOr<DpSolution> DpSolution::Solve(const Automaton& automaton,
   dp.num_states_ = automaton.num_states();
   dp.num_actions_ = automaton.num_actions();
   dp.tolerance_ = options.tolerance;
+  dp.has_all_values_ = options.keep_all_values;
+  const int width = MaskBytes(dp.num_actions_);
+  dp.mask_shift_ = std::countr_zero(static_cast<unsigned>(width));
+  dp.entry_mask_ =
+      width == kMaskWord ? ~uint64_t{0} : (uint64_t{1} << (8 * width)) - 1;
   const size_t n = static_cast<size_t>(dp.num_states_);
-  const int m = dp.num_actions_;
-  dp.values_.assign((static_cast<size_t>(dp.horizon_) + 2) * n, 0.0);
-  dp.masks_.assign((static_cast<size_t>(dp.horizon_) + 1) * n, 0);
+  const size_t layers =
+      options.keep_all_values ? static_cast<size_t>(dp.horizon_) + 2 : 2;
+  dp.values_.assign(layers * n, 0.0);
+  dp.masks_.assign(
+      (static_cast<size_t>(dp.horizon_) + 1) * n * width + (kMaskWord - width),
+      0);
+  absl::Status st;
+  switch (width) {
+    case 1:
+      st = dp.SolveLayers<uint8_t>(automaton, options.tolerance, budget);
+      break;
+    case 2:
+      st = dp.SolveLayers<uint16_t>(automaton, options.tolerance, budget);
+      break;
+    case 4:
+      st = dp.SolveLayers<uint32_t>(automaton, options.tolerance, budget);
+      break;
+    default:
+      st = dp.SolveLayers<uint64_t>(automaton, options.tolerance, budget);
+      break;
+  }
+  if (!st.ok()) return st;
+  return dp;
+}
+
+template <typename Mask>
+absl::Status DpSolution::SolveLayers(const Automaton& automaton,
+                                     double tolerance, WorkBudget* budget) {
+  const size_t n = static_cast<size_t>(num_states_);
+  const int m = num_actions_;
   // A layer is |S| * |A| steps; poll about every 2^16.
   const size_t poll_states = std::max<size_t>(1, (size_t{1} << 16) / m);
   size_t until_poll = 1;  // poll before the first state, too
-  for (int t = dp.horizon_; t >= 0; --t) {
+  for (int t = horizon_; t >= 0; --t) {
     const StateId* next = automaton.NextRow(t);
     const double* reward = automaton.RewardRow(t);
-    const double* v_next = &dp.values_[(t + 1) * n];
-    double* v = &dp.values_[t * n];
-    uint64_t* mask = &dp.masks_[t * n];
+    // Rolling layers: V_t in layer t % 2, so V_0 ends in layer 0 and the
+    // untouched zeros of layer (T + 1) % 2 are V_{T+1}.
+    const size_t v_layer = has_all_values_ ? t : t & 1;
+    const size_t v_next_layer = has_all_values_ ? t + 1 : (t + 1) & 1;
+    const double* v_next = &values_[v_next_layer * n];
+    double* v = &values_[v_layer * n];
+    uint8_t* mask = &masks_[static_cast<size_t>(t) * n * sizeof(Mask)];
     for (size_t s = 0; s < n; ++s) {
       if (--until_poll == 0) {
         until_poll = poll_states;
@@ -51,7 +91,7 @@ absl::StatusOr<DpSolution> DpSolution::Solve(const Automaton& automaton,
         best = std::max(best, reward[row + a] + v_next[next[row + a]]);
       }
       const double threshold =
-          best - options.tolerance * std::max(1.0, std::fabs(best));
+          best - tolerance * std::max(1.0, std::fabs(best));
       uint64_t bits = 0;
       for (int a = 0; a < m; ++a) {
         if (reward[row + a] + v_next[next[row + a]] >= threshold) {
@@ -59,10 +99,12 @@ absl::StatusOr<DpSolution> DpSolution::Solve(const Automaton& automaton,
         }
       }
       v[s] = best;
-      mask[s] = bits;
+      // memcpy, not a Mask* store: the buffer holds bytes (aliasing).
+      const Mask narrow = static_cast<Mask>(bits);
+      std::memcpy(mask + s * sizeof(Mask), &narrow, sizeof(Mask));
     }
   }
-  return dp;
+  return absl::OkStatus();
 }
 
 OptimalSequenceCount CountOptimalSequences(const Automaton& automaton,

@@ -91,6 +91,12 @@ absl::StatusOr<std::unique_ptr<PlanSearch>> PlanSearch::Create(
         automaton->horizon(), automaton->num_states(), automaton->num_actions(),
         dp->horizon(), dp->num_states(), dp->num_actions()));
   }
+  if (options.mode == SearchMode::kPsi && !dp->has_all_values()) {
+    // The regret of each step reads V_t and V_{t+1} at every t.
+    return absl::InvalidArgumentError(
+        "mode psi (R - beta K) needs the DP's values at every step; solve it "
+        "with DpOptions::keep_all_values = true");
+  }
   const uint32_t steps = static_cast<uint32_t>(automaton->steps());
   if (options.mode != SearchMode::kCopsPaper) {
     if (caches.bound == nullptr) {

@@ -1,7 +1,10 @@
 #include "core/planning/dynamic_programming.h"
 
+#include <bit>
 #include <cmath>
 #include <cstdint>
+#include <random>
+#include <string>
 
 #include "core/automaton/grid_world.h"
 #include "gmock/gmock.h"
@@ -105,6 +108,114 @@ TEST(DynamicProgrammingTest, TimeVaryingRewards) {
   EXPECT_EQ(dp->Value(0, 0), 3.0);
   EXPECT_EQ(dp->OptimalMask(0, 0), 0b10u);
   EXPECT_EQ(dp->OptimalMask(0, 1), 0b01u);
+}
+
+// A seeded random automaton with small integer rewards (so that actions tie)
+// and time-varying layers.
+Automaton RandomAutomaton(int num_states, int num_actions, int horizon,
+                          uint32_t seed) {
+  std::mt19937 rng(seed);
+  AutomatonSpec spec;
+  spec.num_states = num_states;
+  for (int a = 0; a < num_actions; ++a) {
+    spec.action_names.push_back("a" + std::to_string(a));
+  }
+  spec.horizon = horizon;
+  const size_t entries = static_cast<size_t>(num_states) * num_actions;
+  for (int t = 0; t <= horizon; ++t) {
+    std::vector<int64_t>& next = spec.next.emplace_back(entries);
+    std::vector<double>& reward = spec.reward.emplace_back(entries);
+    for (size_t i = 0; i < entries; ++i) {
+      next[i] = static_cast<int64_t>(rng() % num_states);
+      reward[i] = static_cast<double>(rng() % 3);
+    }
+  }
+  absl::StatusOr<Automaton> m = Automaton::Create(spec);
+  if (!m.ok()) std::abort();
+  return *std::move(m);
+}
+
+// 2, 5, 9, 17 and 40 actions: masks of 1, 1, 2, 4 and 8 bytes.
+class MaskWidthTest : public ::testing::TestWithParam<int> {};
+
+TEST_P(MaskWidthTest, SameMasksAndV0WithoutAllValues) {
+  const int num_actions = GetParam();
+  const Automaton m = RandomAutomaton(23, num_actions, 7, 1000 + num_actions);
+  absl::StatusOr<DpSolution> all = DpSolution::Solve(m);
+  absl::StatusOr<DpSolution> v0 =
+      DpSolution::Solve(m, DpOptions{.keep_all_values = false});
+  ASSERT_TRUE(all.ok()) << all.status();
+  ASSERT_TRUE(v0.ok()) << v0.status();
+  EXPECT_TRUE(all->has_all_values());
+  EXPECT_FALSE(v0->has_all_values());
+  const uint64_t all_actions =
+      num_actions == 64 ? ~uint64_t{0} : (uint64_t{1} << num_actions) - 1;
+  int ties = 0;
+  for (int t = 0; t <= m.horizon(); ++t) {
+    for (StateId s = 0; s < static_cast<StateId>(m.num_states()); ++s) {
+      const uint64_t mask = all->OptimalMask(t, s);
+      ASSERT_EQ(v0->OptimalMask(t, s), mask) << "t " << t << " s " << s;
+      // The stored width holds exactly the actions: nothing from the
+      // neighbouring entries leaks in, no action is cut off.
+      ASSERT_EQ(mask & ~all_actions, 0u) << "t " << t << " s " << s;
+      // Against the recursion (integer rewards: exact ties).
+      uint64_t want = 0;
+      for (int a = 0; a < num_actions; ++a) {
+        if (all->Q(m, t, s, a) == all->Value(t, s)) want |= uint64_t{1} << a;
+      }
+      ASSERT_EQ(mask, want) << "t " << t << " s " << s;
+      ties += std::popcount(mask) > 1;
+    }
+  }
+  EXPECT_GT(ties, 0);
+  for (StateId s = 0; s < static_cast<StateId>(m.num_states()); ++s) {
+    EXPECT_EQ(v0->Value(0, s), all->Value(0, s)) << "s " << s;
+  }
+  for (bool keep : {true, false}) {
+    const DpSolution& dp = keep ? *all : *v0;
+    EXPECT_EQ(
+        static_cast<int64_t>(dp.bytes()),
+        DpSolution::BytesFor(m.num_states(), m.horizon(), num_actions, keep))
+        << "keep_all_values " << keep;
+  }
+  const OptimalSequenceCount a = CountOptimalSequences(m, *all, 0);
+  const OptimalSequenceCount b = CountOptimalSequences(m, *v0, 0);
+  EXPECT_EQ(a.count, b.count);
+  EXPECT_EQ(a.log2, b.log2);
+}
+
+INSTANTIATE_TEST_SUITE_P(Widths, MaskWidthTest,
+                         ::testing::Values(2, 5, 9, 17, 40, 64));
+
+TEST(DynamicProgrammingTest, BytesPerStateAndStep) {
+  // A 4-connected grid: 1-byte masks; V_0 and V_1 only without all values.
+  constexpr int kStates = 512 * 512, kHorizon = 999;
+  EXPECT_EQ(DpSolution::BytesFor(kStates, kHorizon, 4, false),
+            int64_t{1000} * kStates + 2 * kStates * 8 + 7);
+  EXPECT_EQ(DpSolution::BytesFor(kStates, kHorizon, 4, true),
+            int64_t{1000} * kStates + int64_t{1001} * kStates * 8 + 7);
+  // 64 actions: the old layout, 8-byte masks with no padding.
+  EXPECT_EQ(DpSolution::BytesFor(kStates, kHorizon, 64, true),
+            int64_t{1000} * kStates * 8 + int64_t{1001} * kStates * 8);
+}
+
+TEST(DynamicProgrammingTest, BudgetIsChargedWhatSolveAllocates) {
+  const Automaton m = RandomAutomaton(10, 3, 4, 7);
+  for (bool keep : {true, false}) {
+    const int64_t need = DpSolution::BytesFor(m.num_states(), m.horizon(),
+                                              m.num_actions(), keep);
+    WorkBudget exact(WorkLimits{.max_memory_bytes = need});
+    EXPECT_TRUE(
+        DpSolution::Solve(m, DpOptions{.keep_all_values = keep}, &exact).ok())
+        << "keep_all_values " << keep;
+    WorkBudget short_one(WorkLimits{.max_memory_bytes = need - 1});
+    EXPECT_EQ(
+        DpSolution::Solve(m, DpOptions{.keep_all_values = keep}, &short_one)
+            .status()
+            .code(),
+        absl::StatusCode::kResourceExhausted)
+        << "keep_all_values " << keep;
+  }
 }
 
 }  // namespace

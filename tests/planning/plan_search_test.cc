@@ -179,6 +179,39 @@ TEST(PlanSearchTest, Validation) {
               HasSubstr("dp must be solved for this automaton"));
 }
 
+// R - beta K reads V_t at every step; COPS only V_0 and the masks.
+TEST(PlanSearchTest, PsiRefusesADpWithoutAllValues) {
+  auto m = MakeGrid(Eval1(4, GridActions::kFive));
+  auto table = MakeTestTable(5, 8);
+  auto dp = std::make_shared<const DpSolution>(
+      *DpSolution::Solve(*m, DpOptions{.keep_all_values = false}));
+  EXPECT_THAT(PlanSearch::Create(m, table, Options(SearchMode::kPsi, 1),
+                                 SearchCaches{dp, nullptr, nullptr})
+                  .status()
+                  .message(),
+              HasSubstr("mode psi (R - beta K) needs the DP's values at every "
+                        "step"));
+  SearchOptions o = Options(SearchMode::kPsi, 1);
+  o.dp.keep_all_values = false;  // solved by Create
+  EXPECT_EQ(PlanSearch::Create(m, table, o).status().code(),
+            absl::StatusCode::kInvalidArgument);
+  for (SearchMode mode : {SearchMode::kCopsPaper, SearchMode::kCopsExact}) {
+    absl::StatusOr<std::unique_ptr<PlanSearch>> search = PlanSearch::Create(
+        m, table, Options(mode, 3), SearchCaches{dp, nullptr, nullptr});
+    ASSERT_TRUE(search.ok()) << search.status();
+    auto with_all = PlanSearch::Create(m, table, Options(mode, 3));
+    ASSERT_TRUE(with_all.ok()) << with_all.status();
+    for (int i = 0; i < 3; ++i) {
+      std::optional<PlanResult> a = (*search)->Next();
+      std::optional<PlanResult> b = (*with_all)->Next();
+      ASSERT_EQ(a.has_value(), b.has_value());
+      if (!a.has_value()) break;
+      EXPECT_EQ(a->actions, b->actions);
+      EXPECT_EQ(a->reward, b->reward);
+    }
+  }
+}
+
 TEST(PlanSearchTest, Deterministic) {
   auto m = MakeGrid(Eval1(6, GridActions::kFive));
   auto run = [&] {

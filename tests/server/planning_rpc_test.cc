@@ -376,6 +376,39 @@ TEST_F(PlanningRpcTest, PlanOrdersByObjective) {
   }
 }
 
+// Cops and SolveOptimal cache a DP with V_0 only; a Plan on the same
+// automaton must get its own, with every V_t (else PlanSearch refuses it).
+TEST_F(PlanningRpcTest, PlanAfterCopsAndSolveOptimalOnTheSameAutomaton) {
+  v1::SolveOptimalRequest solve;
+  *solve.mutable_automaton() = Room(7);
+  v1::SolveOptimalResponse solved;
+  {
+    grpc::ClientContext context;
+    ASSERT_TRUE(server_->stub().SolveOptimal(&context, solve, &solved).ok());
+  }
+  v1::CopsRequest cops;
+  *cops.mutable_automaton() = Room(7);
+  *cops.mutable_estimator() = Bdm();
+  cops.mutable_budget()->set_max_results(3);
+  CopsRun run = Cops(cops);
+  ASSERT_TRUE(run.status.ok()) << run.status.error_message();
+  EXPECT_EQ(run.solutions.size(), 3u);
+  EXPECT_EQ(run.summary.optimal_reward(), solved.value());
+  v1::PlanRequest plan;
+  *plan.mutable_automaton() = Room(7);
+  *plan.mutable_estimator() = Bdm();
+  plan.set_beta(0.02);
+  plan.mutable_budget()->set_max_results(3);
+  grpc::ClientContext context;
+  auto reader = server_->stub().Plan(&context, plan);
+  v1::PlanResponse event;
+  int found = 0;
+  while (reader->Read(&event)) found += event.has_solution();
+  const grpc::Status status = reader->Finish();
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  EXPECT_EQ(found, 3);
+}
+
 TEST_F(PlanningRpcTest, ScapWithoutLimitsEqualsDynamicProgramming) {
   // A 5-action room needs a table of >= 5 symbols: an inline 2-action
   // chain instead, with the alphabet-2 table.
