@@ -119,11 +119,12 @@ v1::GridWorld ToProto(const GridSpec& spec) {
 }
 
 v1::GridWorld GridAsBuilt(const ResolvedAutomaton& automaton) {
-  v1::GridWorld out = ToProto(*automaton.grid);
-  if (automaton.map != nullptr) {
-    out.clear_obstacles();
-    out.set_map(*automaton.map);
-  }
+  if (automaton.map == nullptr) return ToProto(*automaton.grid);
+  // A map's blocked cells travel as the map: never as a message per cell.
+  GridSpec room = *automaton.grid;
+  room.obstacles.clear();
+  v1::GridWorld out = ToProto(room);
+  out.set_map(*automaton.map);
   return out;
 }
 

@@ -41,7 +41,14 @@ int64_t RunBytes(const Automaton& automaton, bool grid, bool names) {
 
 int64_t GridBytes(const ResolvedAutomaton& automaton) {
   if (!automaton.grid.has_value()) return 0;
-  return static_cast<int64_t>(GridAsBuilt(automaton).ByteSizeLong());
+  if (automaton.map == nullptr) {
+    return static_cast<int64_t>(ToProto(*automaton.grid).ByteSizeLong());
+  }
+  // The room without its obstacles, plus the map's text (not copied).
+  GridSpec room = *automaton.grid;
+  room.obstacles.clear();
+  return static_cast<int64_t>(ToProto(room).ByteSizeLong()) + kFieldOverhead +
+         static_cast<int64_t>(automaton.map->size());
 }
 
 absl::Status CheckResponseBytes(int64_t bytes, const ServerLimits& limits,

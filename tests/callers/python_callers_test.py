@@ -456,6 +456,30 @@ class PythonCallerTest(unittest.TestCase):
             self.assertTrue(math.isclose(s.complexity, r.value, rel_tol=1e-9))
 
 
+    def test_cops_on_a_map_returns_shortest_paths_and_the_bfs_path(self):
+        rows = ["@@@@@@@@", "@......@", "@.@@.@.@", "@......@",
+                "@.@.T@.@", "@@@@@@@@"]
+        text = "type octile\nheight 6\nwidth 8\nmap\n" + "\n".join(rows)
+        request = kplan_client.cops_request(
+            kplan_client.map_world(text, (2, 2), (7, 5), actions=4), TABLE,
+            k=100, mode="exact")
+        request.include_bfs_path = True
+        stream = self.client.cops(request, timeout=60)
+        solutions = stream.solutions()
+        pb = kplan_client.planning_pb2
+        self.assertEqual(stream.summary.stop_reason, pb.STOP_REASON_EXHAUSTED)
+        # (2,2) -> (7,5): 8 moves, so T = 7; three shortest paths.
+        self.assertEqual(stream.summary.grid.horizon, 7)
+        self.assertEqual(len(solutions), 3)
+        for s in solutions:
+            self.assertEqual((s.cells[-1].x, s.cells[-1].y), (7, 5))
+            self.assertEqual(len(s.actions), 8)
+        self.assertEqual(stream.summary.bfs_path.digits, "00000111")
+        self.assertIn("00000111", {s.digits for s in solutions})
+        with self.assertRaises(ValueError):
+            kplan_client.map_world(text, (2, 2), (7, 5), actions=6)
+
+
 class PackageTest(unittest.TestCase):
     """The installed package itself: where it was imported from, the
     generated modules, the sdist, and the build's error without protos."""

@@ -4,6 +4,7 @@
 // maps are refused naming the line and column.
 #include <algorithm>
 #include <deque>
+#include <filesystem>
 #include <functional>
 #include <set>
 #include <string>
@@ -98,6 +99,64 @@ std::set<std::string> AllShortestPaths(const std::vector<std::string>& rows,
         walk(nx, ny);
         path.pop_back();
       }
+    }
+  };
+  walk(start.x(), start.y());
+  return out;
+}
+
+// Moves of GRID_ACTION_SET_EIGHT in symbol order.
+constexpr int kDx8[] = {1, 0, -1, 0, 1, -1, -1, 1};
+constexpr int kDy8[] = {0, 1, 0, -1, 1, 1, -1, -1};
+
+// A move from (x, y) by move a with MovingAI's rule, written here: the
+// target free and, for a diagonal, both orthogonal cells passed free too.
+bool Legal8(const std::vector<std::string>& rows, int x, int y, int a,
+            bool cut_corners) {
+  const int nx = x + kDx8[a], ny = y + kDy8[a];
+  if (!Free(rows, nx, ny)) return false;
+  if (kDx8[a] == 0 || kDy8[a] == 0 || cut_corners) return true;
+  return Free(rows, nx, y) && Free(rows, x, ny);
+}
+
+// Fewest 8-connected moves from start to goal, -1 if none.
+int Moves8(const std::vector<std::string>& rows, v1::Cell start, v1::Cell goal,
+           bool cut_corners) {
+  const int w = rows[0].size(), h = rows.size();
+  std::vector<int> dist(w * h, -1);
+  std::deque<std::pair<int, int>> queue = {{start.x(), start.y()}};
+  dist[(start.y() - 1) * w + start.x() - 1] = 0;
+  while (!queue.empty()) {
+    auto [x, y] = queue.front();
+    queue.pop_front();
+    for (int a = 0; a < 8; ++a) {
+      if (!Legal8(rows, x, y, a, cut_corners)) continue;
+      int& d = dist[(y + kDy8[a] - 1) * w + x + kDx8[a] - 1];
+      if (d < 0) {
+        d = dist[(y - 1) * w + x - 1] + 1;
+        queue.push_back({x + kDx8[a], y + kDy8[a]});
+      }
+    }
+  }
+  return dist[(goal.y() - 1) * w + goal.x() - 1];
+}
+
+// Every legal 8-move sequence of exactly `moves` moves from start ending
+// on the goal: brute force over all sequences (small maps only).
+std::set<std::string> AllPaths8(const std::vector<std::string>& rows,
+                                v1::Cell start, v1::Cell goal, int moves) {
+  std::set<std::string> out;
+  std::string path;
+  std::function<void(int, int)> walk = [&](int x, int y) {
+    if (static_cast<int>(path.size()) == moves) {
+      if (x == goal.x() && y == goal.y()) out.insert(path);
+      return;
+    }
+    for (int a = 0; a < 8; ++a) {
+      if (!Legal8(rows, x, y, a, /*cut_corners=*/false)) continue;
+      path.push_back(static_cast<char>('0' + a));
+      walk(x + kDx8[a], y + kDy8[a]);
+      path.pop_back();
     }
   };
   walk(start.x(), start.y());
@@ -325,6 +384,56 @@ TEST_F(MapsRpcTest, TheSizeCapCountsTheOneStoredLayer) {
               HasSubstr("automaton.grid.map line 3: width * height must be <= "
                         "25000 (this server's --max_automaton_size = 100000 "
                         "over 4 actions), got 160 * 160 = 25600 cells"));
+}
+
+TEST_F(MapsRpcTest, EightMovesNeverCutCornersAndCopsFindsEveryShortestPath) {
+  // A synthetic 8-symbol table for a server of this test's own.
+  const std::string table =
+      (std::filesystem::temp_directory_path() /
+       absl::StrCat("kplan-maps-syn-b8-", ::getpid(), ".kctm"))
+          .string();
+  ASSERT_TRUE(WriteCtmTable(*testing::MakeTestTable(8, 5, 23), table).ok());
+  testing::TestServer server({"--ctm_tables=" + table});
+  ASSERT_TRUE(server.ok());
+  // Cutting corners, (1,1) -> (5,5) takes 5 moves; without, 8.
+  const std::vector<std::string> rows = {".....", ".@.@.", "..@..", ".@...",
+                                         "....."};
+  const v1::Cell start = CellOf(1, 1), goal = CellOf(5, 5);
+  ASSERT_EQ(Moves8(rows, start, goal, /*cut_corners=*/true), 5);
+  const int d = Moves8(rows, start, goal, /*cut_corners=*/false);
+  ASSERT_EQ(d, 8);
+  const std::set<std::string> expected = AllPaths8(rows, start, goal, d);
+  ASSERT_GE(expected.size(), 4u);
+
+  v1::CopsRequest request = Request(MapWorld(MapText(rows), start, goal));
+  request.mutable_automaton()->mutable_grid()->set_actions(
+      v1::GRID_ACTION_SET_EIGHT);
+  request.mutable_estimator()->set_table(
+      std::filesystem::path(table).stem().string());
+  request.mutable_estimator()->set_block(5);
+  request.set_include_bfs_path(true);
+  grpc::ClientContext context;
+  auto reader = server.stub().Cops(&context, request);
+  std::set<std::string> found;
+  v1::CopsResponse event;
+  v1::Summary summary;
+  double last = -1;
+  while (reader->Read(&event)) {
+    if (event.has_solution()) {
+      EXPECT_TRUE(found.insert(event.solution().digits()).second);
+      EXPECT_GE(event.solution().complexity(), last - 1e-9);
+      last = event.solution().complexity();
+    }
+    if (event.has_summary()) summary = event.summary();
+  }
+  const grpc::Status status = reader->Finish();
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  EXPECT_EQ(summary.stop_reason(), v1::STOP_REASON_EXHAUSTED);
+  EXPECT_EQ(summary.grid().horizon(), d - 1);
+  EXPECT_EQ(found, expected);
+  EXPECT_TRUE(expected.count(summary.bfs_path().digits()))
+      << summary.bfs_path().digits();
+  std::filesystem::remove(table);
 }
 
 }  // namespace

@@ -57,7 +57,7 @@ __version__ = "0.1.0"
 
 __all__ = [
     "connect", "PlannerClient", "make_channel", "CopsStream", "Event",
-    "eval1_room", "cops_request", "pick_table", "stopped_on_budget",
+    "eval1_room", "map_world", "cops_request", "pick_table", "stopped_on_budget",
     "BUDGET_STOPS", "automaton_pb2", "complexity_pb2", "planner_pb2",
     "planner_pb2_grpc", "planning_pb2",
 ]
@@ -89,6 +89,23 @@ def eval1_room(size=10, actions=4):
     return automaton_pb2.Automaton(grid=automaton_pb2.GridWorld(
         preset=automaton_pb2.GRID_PRESET_EVAL1, size=size,
         actions=_ACTION_SETS[actions]))
+
+
+def map_world(map_text, start, goal, actions=4, horizon=None):
+    """A grid world on a MovingAI map: map_text is the content of a .map
+    file, start and goal are (x, y) cells, 1-based from the top-left
+    (x = column; a .scen file's 0-based coordinates plus 1). Without a
+    horizon the server uses a shortest path's length, so the optimal
+    sequences are exactly the shortest paths (docs/maps.md)."""
+    if actions not in _ACTION_SETS:
+        raise ValueError("actions must be one of 4, 5, 8, 9, got %r" % actions)
+    grid = automaton_pb2.GridWorld(
+        map=map_text, actions=_ACTION_SETS[actions],
+        start=automaton_pb2.Cell(x=start[0], y=start[1]),
+        goals=[automaton_pb2.Cell(x=goal[0], y=goal[1])])
+    if horizon is not None:
+        grid.horizon = horizon
+    return automaton_pb2.Automaton(grid=grid)
 
 
 def cops_request(automaton, table, k=10, mode="paper",
