@@ -55,6 +55,9 @@ export const LOADER_OPTIONS: Readonly<Record<string, unknown>>;
 
 /** The paper's evaluation-1 room: size x size, start (1,1), goal (size,size). */
 export function eval1Room(size?: number, actions?: GridActions): v1.Automaton;
+/** A grid world on a MovingAI map (the text of a .map file); cells are [x, y], 1-based. */
+export function mapWorld(mapText: string, start: [number, number], goal: [number, number],
+                         actions?: GridActions, horizon?: number): v1.Automaton;
 /** A CopsRequest for the k simplest optimal sequences under BDM with the named table. */
 export function copsRequest(automaton: v1.Automaton, table: string,
                             options?: CopsOptions): v1.CopsRequest;

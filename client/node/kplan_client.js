@@ -82,6 +82,25 @@ function eval1Room(size = 10, actions = 4) {
   };
 }
 
+// A grid world on a MovingAI map: mapText is the content of a .map file,
+// start and goal are [x, y] cells, 1-based from the top-left (x = column; a
+// .scen file's 0-based coordinates plus 1). Without a horizon the server
+// uses a shortest path's length, so the optimal sequences are exactly the
+// shortest paths (docs/maps.md).
+function mapWorld(mapText, start, goal, actions = 4, horizon) {
+  if (!(actions in ACTION_SETS)) {
+    throw new RangeError(`actions must be one of 4, 5, 8, 9, got ${actions}`);
+  }
+  const grid = {
+    map: mapText,
+    actions: ACTION_SETS[actions],
+    start: { x: start[0], y: start[1] },
+    goals: [{ x: goal[0], y: goal[1] }],
+  };
+  if (horizon !== undefined) grid.horizon = horizon;
+  return { grid };
+}
+
 // A CopsRequest for the k simplest optimal sequences under BDM with the
 // named CTM table (server defaults: recursive partition, block 12, min
 // length 2). mode is 'paper' (Algorithm 1) or 'exact'. maxNodes and
@@ -207,6 +226,6 @@ function connect(address, tls = {}) {
 }
 
 module.exports = {
-  connect, PlannerClient, channelCredentials, eval1Room, copsRequest, pickTable,
+  connect, PlannerClient, channelCredentials, eval1Room, mapWorld, copsRequest, pickTable,
   stoppedOnBudget, BUDGET_STOPS, grpc, PROTO_DIR, PROTO_FILES, LOADER_OPTIONS,
 };

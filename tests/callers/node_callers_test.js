@@ -405,6 +405,27 @@ test('exact mode is sorted by complexity', async ({ client, table }) => {
   assert.deepEqual(complexities, [...complexities].sort((a, b) => a - b));
 });
 
+test('cops on a map returns the shortest paths and the BFS path', async ({ client, table }) => {
+  const rows = ['@@@@@@@@', '@......@', '@.@@.@.@', '@......@', '@.@.T@.@', '@@@@@@@@'];
+  const text = `type octile\nheight 6\nwidth 8\nmap\n${rows.join('\n')}\n`;
+  const request = kc.copsRequest(kc.mapWorld(text, [2, 2], [7, 5], 4), table,
+      { k: 100, mode: 'exact' });
+  request.includeBfsPath = true;
+  const events = await collect(client.cops(request, 60));
+  const solutions = events.filter((e) => e.event === 'solution').map((e) => e.solution);
+  const summary = events[events.length - 1].summary;
+  assert.equal(summary.stopReason, 'STOP_REASON_EXHAUSTED');
+  assert.equal(summary.grid.horizon, 7);  // 8 moves from (2,2) to (7,5)
+  assert.equal(solutions.length, 3);
+  for (const s of solutions) {
+    assert.equal(s.actions.length, 8);
+    const last = s.cells[s.cells.length - 1];
+    assert.deepEqual([last.x, last.y], [7, 5]);
+  }
+  assert.equal(summary.bfsPath.digits, '00000111');
+  assert.throws(() => kc.mapWorld(text, [2, 2], [7, 5], 6), RangeError);
+});
+
 test('an unknown table is INVALID_ARGUMENT', async ({ client }) => {
   const err = await rejects(collect(client.cops(
       kc.copsRequest(kc.eval1Room(10, 4), 'no-such-table', { k: 3 }), 30)));
