@@ -389,6 +389,10 @@ int RunCops(const std::vector<std::string>& args) {
         std::string(FlagError("mode", "paper or exact").message()));
   }
   if (HasScenarioFlags() && !SingleScenario()) {
+    if (!absl::GetFlag(FLAGS_svg).empty()) {
+      return UsageError(
+          "--svg draws one search: give --scen_index with it, not a batch");
+    }
     // A batch reports the simplest path of each problem: one by default.
     if (!request.budget().has_max_results()) {
       request.mutable_budget()->set_max_results(1);

@@ -188,6 +188,10 @@ TEST_F(CliMapsTest, BadScenarioUsageIsExitTwoNamingTheFlag) {
       Cli(Search({"--scen=" + Path("small.scen"), "--scen_range=2:9"}));
   EXPECT_EQ(range.exit_code, 2);
   EXPECT_THAT(range.err, HasSubstr("--scen_range"));
+  Result svg =
+      Cli(Search({"--scen=" + Path("small.scen"), "--svg=" + Path("b.svg")}));
+  EXPECT_EQ(svg.exit_code, 2);
+  EXPECT_THAT(svg.err, HasSubstr("--svg draws one search"));
   Result missing =
       Cli(Search({"--map=" + Path("nope.map"), "--start=2,2", "--goal=7,5"}));
   EXPECT_EQ(missing.exit_code, 2);
