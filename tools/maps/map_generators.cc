@@ -284,36 +284,55 @@ std::vector<bool> FreeCells(const GridMap& map) {
   return free;
 }
 
+namespace {
+
+// The map as a grid world with `actions`, and its blocked cells: the moves
+// below follow core's rule (GridMoveTarget), not a copy of it.
+GridSpec RoomOf(const GridMap& map, GridActions actions) {
+  GridSpec spec;
+  spec.width = map.width;
+  spec.height = map.height;
+  spec.actions = actions;
+  spec.obstacles = map.obstacles;
+  return spec;
+}
+
+std::vector<bool> BlockedOf(const GridMap& map) {
+  std::vector<bool> blocked = FreeCells(map);
+  blocked.flip();
+  return blocked;
+}
+
+}  // namespace
+
 std::vector<int32_t> BfsDistances(const GridMap& map, Cell from) {
-  const std::vector<bool> free = FreeCells(map);
-  const int w = map.width, h = map.height;
-  std::vector<int32_t> dist(free.size(), -1);
+  const GridSpec room = RoomOf(map, GridActions::kFour);
+  const std::vector<bool> blocked = BlockedOf(map);
+  const std::vector<GridMove> moves = GridMoves(room.actions);
+  std::vector<int32_t> dist(blocked.size(), -1);
   std::vector<uint32_t> queue;
-  queue.reserve(free.size());
+  queue.reserve(blocked.size());
   const size_t s = Index(map, from);
   dist[s] = 0;
   queue.push_back(static_cast<uint32_t>(s));
   for (size_t head = 0; head < queue.size(); ++head) {
     const uint32_t u = queue[head];
-    const int x = static_cast<int>(u % w), y = static_cast<int>(u / w);
-    auto visit = [&](int nx, int ny) {
-      if (nx < 0 || ny < 0 || nx >= w || ny >= h) return;
-      const size_t v = static_cast<size_t>(ny) * w + nx;
-      if (!free[v] || dist[v] >= 0) return;
+    const Cell c = GridCell(room, u);
+    for (const GridMove& move : moves) {
+      const Cell to = GridMoveTarget(room, blocked, c, move);
+      const size_t v = Index(map, to);
+      if (dist[v] >= 0) continue;  // the start, a wall (to == c) or seen
       dist[v] = dist[u] + 1;
       queue.push_back(static_cast<uint32_t>(v));
-    };
-    visit(x + 1, y);
-    visit(x, y + 1);
-    visit(x - 1, y);
-    visit(x, y - 1);
+    }
   }
   return dist;
 }
 
 double OctileDistance(const GridMap& map, Cell from, Cell to) {
-  const std::vector<bool> free = FreeCells(map);
-  const int w = map.width, h = map.height;
+  const GridSpec room = RoomOf(map, GridActions::kEight);
+  const std::vector<bool> blocked = BlockedOf(map);
+  const std::vector<GridMove> moves = GridMoves(room.actions);
   // Costs as (straight, diagonal) move counts, so that every path's length
   // is computed the same way (s + d * sqrt 2) whatever the order.
   struct Cost {
@@ -321,43 +340,33 @@ double OctileDistance(const GridMap& map, Cell from, Cell to) {
     int32_t diagonal = 0;
     double value() const { return straight + diagonal * kSqrt2; }
   };
-  std::vector<Cost> cost(free.size());
-  std::vector<uint8_t> closed(free.size(), 0);
-  auto heuristic = [&](int x, int y) {
-    const int dx = std::abs(x - (to.x - 1)), dy = std::abs(y - (to.y - 1));
+  std::vector<Cost> cost(blocked.size());
+  std::vector<uint8_t> closed(blocked.size(), 0);
+  auto heuristic = [&](Cell c) {
+    const int dx = std::abs(c.x - to.x), dy = std::abs(c.y - to.y);
     return std::max(dx, dy) + (kSqrt2 - 1) * std::min(dx, dy);
   };
   using Entry = std::pair<double, uint32_t>;  // f, cell
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
   const size_t s = Index(map, from), g = Index(map, to);
   cost[s] = Cost{0, 0};
-  open.push({heuristic(from.x - 1, from.y - 1), static_cast<uint32_t>(s)});
-  auto is_free = [&](int x, int y) {
-    return x >= 0 && y >= 0 && x < w && y < h &&
-           free[static_cast<size_t>(y) * w + x];
-  };
+  open.push({heuristic(from), static_cast<uint32_t>(s)});
   while (!open.empty()) {
     const uint32_t u = open.top().second;
     open.pop();
     if (closed[u]) continue;
     closed[u] = 1;
     if (u == g) return cost[u].value();
-    const int x = static_cast<int>(u % w), y = static_cast<int>(u / w);
-    for (int dy = -1; dy <= 1; ++dy) {
-      for (int dx = -1; dx <= 1; ++dx) {
-        if (dx == 0 && dy == 0) continue;
-        const int nx = x + dx, ny = y + dy;
-        if (!is_free(nx, ny)) continue;
-        const bool diagonal = dx != 0 && dy != 0;
-        if (diagonal && (!is_free(x + dx, y) || !is_free(x, y + dy))) continue;
-        const size_t v = static_cast<size_t>(ny) * w + nx;
-        if (closed[v]) continue;
-        Cost c = cost[u];
-        (diagonal ? c.diagonal : c.straight) += 1;
-        if (cost[v].straight < 0 || c.value() < cost[v].value()) {
-          cost[v] = c;
-          open.push({c.value() + heuristic(nx, ny), static_cast<uint32_t>(v)});
-        }
+    const Cell c = GridCell(room, u);
+    for (const GridMove& move : moves) {
+      const Cell next = GridMoveTarget(room, blocked, c, move);
+      const size_t v = Index(map, next);
+      if (closed[v]) continue;  // also a blocked move (next == c)
+      Cost n = cost[u];
+      (move.dx != 0 && move.dy != 0 ? n.diagonal : n.straight) += 1;
+      if (cost[v].straight < 0 || n.value() < cost[v].value()) {
+        cost[v] = n;
+        open.push({n.value() + heuristic(next), static_cast<uint32_t>(v)});
       }
     }
   }
