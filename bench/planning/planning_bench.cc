@@ -71,11 +71,20 @@ std::shared_ptr<const Automaton> Grid(const GridSpec& spec) {
   return std::make_shared<const Automaton>(*MakeGridWorld(spec));
 }
 
-void RunSearch(benchmark::State& state, SearchMode mode, int n,
-               double beta = 0) {
-  auto table = B4();
+// kplan's own 5-symbol table, shipped in data/ctm (4 actions use 4 of its
+// symbols, as in the paper's setting of a 5-symbol table).
+std::shared_ptr<const CtmTable> KplanB5() {
+  static const auto* t = new std::shared_ptr<const CtmTable>(LoadOrNull(
+      std::string(KPLAN_SOURCE_DIR) + "/data/ctm/kplan-b5-d12.kctm"));
+  return *t;
+}
+
+void RunSearch(benchmark::State& state, SearchMode mode, int n, double beta = 0,
+               bool kplan_b5 = false) {
+  auto table = kplan_b5 ? KplanB5() : B4();
   if (table == nullptr) {
-    state.SkipWithError("shared ctm-b4-d12.tsv not found");
+    state.SkipWithError(kplan_b5 ? "data/ctm/kplan-b5-d12.kctm not found"
+                                 : "shared ctm-b4-d12.tsv not found");
     return;
   }
   auto m = Grid(Eval1(n, GridActions::kFour));
@@ -131,6 +140,19 @@ BENCHMARK(BM_CopsExact)
     ->Arg(20)
     ->Arg(60)
     ->Unit(benchmark::kMillisecond);
+
+// eval1(60) with kplan-b5-d12: paper mode and the certified order.
+void BM_CopsPaperKplanB5(benchmark::State& state) {
+  RunSearch(state, SearchMode::kCopsPaper, static_cast<int>(state.range(0)), 0,
+            true);
+}
+BENCHMARK(BM_CopsPaperKplanB5)->Arg(60)->Unit(benchmark::kMillisecond);
+
+void BM_CopsExactKplanB5(benchmark::State& state) {
+  RunSearch(state, SearchMode::kCopsExact, static_cast<int>(state.range(0)), 0,
+            true);
+}
+BENCHMARK(BM_CopsExactKplanB5)->Arg(60)->Unit(benchmark::kMillisecond);
 
 void BM_Psi(benchmark::State& state) {
   RunSearch(state, SearchMode::kPsi, 10, state.range(0) / 1000.0);

@@ -106,6 +106,24 @@ BdmPrefix IncrementalBdm::Extend(const BdmPrefix& prefix, Symbol symbol) {
   return p;
 }
 
+bool IncrementalBdm::OpenBlockMayRepeat(const BdmPrefix& p, uint32_t first,
+                                        uint32_t end) const {
+  // The symbols the open block uses: nibbles of its label map other than 0xF.
+  // A completed block starts with the same symbols iff its normalized string
+  // extends the open one's and it gives those symbols the same labels.
+  const uint64_t unseen = ~p.code;
+  const uint64_t seen = ((unseen | unseen >> 1 | unseen >> 2 | unseen >> 3) &
+                         0x1111111111111111ull) *
+                        0xF;
+  for (uint32_t e = p.chain; e != 0; e = chain_[e - 1].prev) {
+    const ChainEntry& c = chain_[e - 1];
+    if (c.index >= first && c.index < end && ((c.code ^ p.code) & seen) == 0) {
+      return true;
+    }
+  }
+  return false;
+}
+
 double IncrementalBdm::Cost(const BdmPrefix& p) const {
   if (config_.partition == Partition::kRecursive &&
       p.open_length >= config_.min_length) {

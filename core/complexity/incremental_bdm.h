@@ -75,6 +75,18 @@ class IncrementalBdm {
   // REQUIRES: final_length >= prefix.length.
   double LowerBound(const BdmPrefix& prefix, uint32_t final_length) const;
 
+  // Largest multiplicity of any completed block of the prefix (0: none).
+  uint32_t MaxCount(const BdmPrefix& prefix) const {
+    return prefix.chain == 0 ? 0 : chain_[prefix.chain - 1].max_count;
+  }
+  // Whether some completed block of the prefix begins with the open block's
+  // symbols (kIgnore/kRecursive, open_length > 0). [first, end) are the
+  // indices, at the block length, of the normalized strings that extend the
+  // open block's normalized string (lexicographic numbering keeps them
+  // contiguous). Walks the prefix's chain: at most length / block entries.
+  bool OpenBlockMayRepeat(const BdmPrefix& prefix, uint32_t first,
+                          uint32_t end) const;
+
   // Whether `blocks` more completed blocks fit without growing the chain.
   bool HasRoom(size_t blocks) const { return chain_.HasRoom(blocks); }
   // Grows the chain until `blocks` more fit; false when out of memory.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include "absl/status/status.h"
@@ -34,6 +35,20 @@ std::vector<std::vector<double>> CompletionBound::BuildMins(
   return mins;
 }
 
+std::vector<std::vector<uint32_t>> CompletionBound::BuildFirsts(
+    const NormalizedIndex& index, int target) {
+  std::vector<std::vector<uint32_t>> firsts(std::max(target, 1));
+  for (int n = target - 1; n >= 1; --n) {
+    std::vector<uint32_t> cur(index.Size(n));
+    for (uint32_t i = 0; i < cur.size(); ++i) {
+      const uint32_t child = index.Child(n, i, 0);
+      cur[i] = n + 1 == target ? child : firsts[n + 1][child];
+    }
+    firsts[n] = std::move(cur);
+  }
+  return firsts;
+}
+
 absl::StatusOr<CompletionBound> CompletionBound::Create(
     std::shared_ptr<const CtmTable> table, BdmConfig config,
     uint32_t final_length) {
@@ -47,7 +62,10 @@ absl::StatusOr<CompletionBound> CompletionBound::Create(
     b.rest_ = final_length % l;
     b.tail_kept_ = config.partition == Partition::kRecursive && b.rest_ > 0 &&
                    b.rest_ >= static_cast<uint32_t>(config.min_length);
-    if (final_length >= l) b.full_min_ = BuildMins(*table, config.block);
+    if (final_length >= l) {
+      b.full_min_ = BuildMins(*table, config.block);
+      b.first_full_ = BuildFirsts(table->index(), config.block);
+    }
     if (b.tail_kept_)
       b.tail_min_ = BuildMins(*table, static_cast<int>(b.rest_));
   }
@@ -59,6 +77,7 @@ size_t CompletionBound::bytes() const {
   size_t n = 0;
   for (const auto& v : full_min_) n += v.capacity() * sizeof(double);
   for (const auto& v : tail_min_) n += v.capacity() * sizeof(double);
+  for (const auto& v : first_full_) n += v.capacity() * sizeof(uint32_t);
   return n;
 }
 
@@ -70,12 +89,34 @@ double CompletionBound::Bound(const IncrementalBdm& bdm,
   const uint32_t done = p.length / l;
   const uint32_t total = final_length_ / l;
   double tail = 0;
-  double open_full = 0;
+  double future = 0;  // the j full blocks still to complete, open one included
   if (done < total) {
-    if (p.open_length > 0) {
-      open_full = full_min_[p.open_length][p.index];
-      if (done > 0) {
-        open_full = std::min(open_full, std::log2((done + 1.0) / done));
+    const uint32_t j = total - done;
+    const double c = bdm.MaxCount(p);
+    const double new_block = table_->MinValue(config_.block);
+    // No new distinct block: every future block copies a completed one.
+    const double all_copies = c > 0 ? std::log2((c + j) / c)
+                                    : std::numeric_limits<double>::infinity();
+    // A copy of some completed block (multiplicity <= c) alongside a new
+    // block costs at least log2((c + 1) / c) more.
+    const double copy_floor =
+        c > 0 ? std::min(new_block + std::log2((c + 1) / c), all_copies)
+              : all_copies;
+    if (p.open_length == 0) {
+      future = std::min(new_block, all_copies);
+    } else {
+      // The open block new: its least completion, then the j - 1 others are
+      // a new block or copies onto a multiplicity of at most max(c, 1).
+      const double c1 = std::max(c, 1.0);
+      const double others =
+          j > 1 ? std::min(new_block, std::log2((c1 + j - 1) / c1)) : 0;
+      future = full_min_[p.open_length][p.index] + others;
+      if (copy_floor < future) {
+        const uint32_t first = first_full_[p.open_length][p.index];
+        const uint32_t end = p.index + 1 < first_full_[p.open_length].size()
+                                 ? first_full_[p.open_length][p.index + 1]
+                                 : table_->index().Size(config_.block);
+        if (bdm.OpenBlockMayRepeat(p, first, end)) future = copy_floor;
       }
     }
     if (tail_kept_) tail = table_->MinValue(static_cast<int>(rest_));
@@ -88,17 +129,7 @@ double CompletionBound::Bound(const IncrementalBdm& bdm,
            : p.open_length > 0 ? tail_min_[p.open_length][p.index]
                                : table_->MinValue(static_cast<int>(rest_));
   }
-  // Future full blocks (the open one included): at least one new block, or
-  // all copies of earlier ones (at most `done` copies of any block so far).
-  double future = 0;
-  if (total > done) {
-    const uint32_t j = total - done;
-    future = table_->MinValue(config_.block);
-    if (done > 0) {
-      future = std::min(future, std::log2((done + double(j)) / done));
-    }
-  }
-  return std::max(base, p.full_bits + std::max(future, open_full) + tail);
+  return std::max(base, p.full_bits + future + tail);
 }
 
 }  // namespace kplan

@@ -1,16 +1,20 @@
 // CompletionBound: a tighter admissible BDM bound for search.
 //
-// IncrementalBdm::LowerBound(prefix, final_length) charges the open block
-// (the one being filled) only the least CTM of any block of its length. This
-// adds, for the kIgnore and kRecursive partitions, the least CTM over every
-// completion of the open block's normalized prefix -- to a full block, or to
-// the final tail when the open block is the tail -- computed once per table
-// as a min over the normalized-string tree (one double per normalized string
-// of length < the target length). A completion may also repeat an earlier
-// block, which costs at least log2((c + 1) / c) for c = completed blocks, so
-// the open block is charged the smaller of the two. The result is never below
+// IncrementalBdm::LowerBound(prefix, final_length) charges the blocks still
+// to complete only the least CTM of any block, or the little that copies of
+// earlier blocks cost. This bound, for the kIgnore and kRecursive
+// partitions, also looks at the open block (the one being filled):
+//  * if no completed block begins with the open block's symbols, the open
+//    block will be a new distinct block, so it costs at least the least CTM
+//    over every completion of its normalized prefix (a min over the
+//    normalized-string tree, computed once per table), plus what the blocks
+//    after it cost at least;
+//  * otherwise it may be a copy, and the blocks still to complete cost at
+//    least one new block or, all copies, log2((c + j) / c) for j blocks and
+//    c the largest multiplicity so far.
+// The final tail (kRecursive) is charged likewise. The result is never below
 // IncrementalBdm::LowerBound, and never above the BDM of any extension of the
-// prefix to final_length symbols.
+// prefix to final_length symbols; docs/planning.md has the proof.
 //
 // Immutable after Create(); safe to share across threads and searches (it
 // depends on the table, the config and the tail length only).
@@ -56,7 +60,13 @@ class CompletionBound {
   uint32_t final_length_ = 0;
   uint32_t rest_ = 0;       // final_length % block
   bool tail_kept_ = false;  // kRecursive and rest >= min_length
+  // first_full_[n][i]: index at the block length of the first completion of
+  // string i of length n (n = 1..block-1); completions are contiguous.
+  static std::vector<std::vector<uint32_t>> BuildFirsts(
+      const NormalizedIndex& index, int target);
+
   std::vector<std::vector<double>> full_min_;
+  std::vector<std::vector<uint32_t>> first_full_;
   std::vector<std::vector<double>> tail_min_;
 };
 

@@ -168,6 +168,40 @@ TEST(CompletionBoundTest, NeverAboveAnyCompletion) {
   }
 }
 
+// The open block is charged as a new distinct block exactly when no
+// completed block begins with its symbols (not merely with its normalized
+// form).
+TEST(CompletionBoundTest, OpenBlockIsNewUnlessACompletedBlockStartsWithIt) {
+  auto table = MakeTestTable(3, 6, 7);
+  const BdmConfig config{Partition::kIgnore, 3, 1, 1};
+  auto bound = CompletionBound::Create(table, config, 9);
+  auto bdm = IncrementalBdm::Create(table, config);
+  ASSERT_TRUE(bound.ok() && bdm.ok());
+  const NormalizedIndex& index = table->index();
+  auto value = [&](std::vector<Symbol> block) {
+    return table->ValueAt(3, index.IndexOf(block));
+  };
+  auto prefix = [&](std::vector<Symbol> symbols) {
+    BdmPrefix p = bdm->Empty();
+    for (Symbol s : symbols) p = bdm->Extend(p, s);
+    return p;
+  };
+  // Completions of the open "10" (normalized "01"): "010", "011", "012".
+  const double open_least =
+      std::min({value({0, 1, 0}), value({0, 1, 1}), value({0, 1, 2})});
+  // One block after the open one: new, or one copy onto multiplicity 1.
+  const double after = std::min(table->MinValue(3), 1.0);
+  // "000": no completed block starts with "10".
+  EXPECT_GE(bound->Bound(*bdm, prefix({0, 0, 0, 1, 0})),
+            value({0, 0, 0}) + open_least + after - 1e-9);
+  // "120" has the normalized prefix "01" too, but not the symbols "10".
+  EXPECT_GE(bound->Bound(*bdm, prefix({1, 2, 0, 1, 0})),
+            value({1, 2, 0}) + open_least + after - 1e-9);
+  // "100" starts with "10": both remaining blocks may copy it, log2(3).
+  EXPECT_LE(bound->Bound(*bdm, prefix({1, 0, 0, 1, 0})),
+            value({1, 0, 0}) + std::log2(3.0) + 1e-9);
+}
+
 TEST(PsiSolverTest, EqualsBruteForceOverAllSequences) {
   auto table = MakeTestTable(9, 6, 11);
   GridSpec tiny = Eval1(3, GridActions::kFive);
