@@ -79,8 +79,11 @@ std::shared_ptr<const CtmTable> KplanB5() {
   return *t;
 }
 
+// warm: the searches take their memory from a ChunkPool that an untimed
+// first search filled, as a server's do; otherwise every search maps and
+// faults in fresh pages.
 void RunSearch(benchmark::State& state, SearchMode mode, int n, double beta = 0,
-               bool kplan_b5 = false) {
+               bool kplan_b5 = false, bool warm = false) {
   auto table = kplan_b5 ? KplanB5() : B4();
   if (table == nullptr) {
     state.SkipWithError(kplan_b5 ? "data/ctm/kplan-b5-d12.kctm not found"
@@ -99,6 +102,12 @@ void RunSearch(benchmark::State& state, SearchMode mode, int n, double beta = 0,
     caches.bound = std::make_shared<const CompletionBound>(
         *CompletionBound::Create(table, o.bdm, m->steps()));
   }
+  if (warm) {
+    caches.chunk_pool = std::make_shared<ChunkPool>(size_t{1} << 30);
+    auto search = *PlanSearch::Create(m, table, o, caches);
+    while (search->Next()) {
+    }
+  }
   int64_t nodes = 0, results = 0, memory = 0;
   double first = 0, last = 0, max = 0;
   for (auto _ : state) {
@@ -115,6 +124,9 @@ void RunSearch(benchmark::State& state, SearchMode mode, int n, double beta = 0,
   }
   state.counters["nodes/s"] = benchmark::Counter(static_cast<double>(nodes),
                                                  benchmark::Counter::kIsRate);
+  state.counters["ns/node"] = benchmark::Counter(
+      static_cast<double>(nodes) * 1e-9,
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["nodes"] = static_cast<double>(nodes) / state.iterations();
   state.counters["results"] = static_cast<double>(results);
   state.counters["memory_MB"] = memory / 1e6;
@@ -140,6 +152,19 @@ BENCHMARK(BM_CopsExact)
     ->Arg(20)
     ->Arg(60)
     ->Unit(benchmark::kMillisecond);
+
+// Warm: memory from a pool that earlier searches filled (a server's state).
+void BM_CopsPaperWarm(benchmark::State& state) {
+  RunSearch(state, SearchMode::kCopsPaper, static_cast<int>(state.range(0)), 0,
+            false, true);
+}
+BENCHMARK(BM_CopsPaperWarm)->Arg(60)->Unit(benchmark::kMillisecond)->MinTime(2);
+
+void BM_CopsExactWarm(benchmark::State& state) {
+  RunSearch(state, SearchMode::kCopsExact, static_cast<int>(state.range(0)), 0,
+            false, true);
+}
+BENCHMARK(BM_CopsExactWarm)->Arg(60)->Unit(benchmark::kMillisecond);
 
 // eval1(60) with kplan-b5-d12: paper mode and the certified order.
 void BM_CopsPaperKplanB5(benchmark::State& state) {

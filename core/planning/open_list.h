@@ -11,13 +11,20 @@
 // in decreasing action order, so sibling ties come out in increasing action
 // order.
 //
-// Memory: a bucket's stack is a linked list of 64-byte segments (14 nodes
+// Layout, for a search's cache: the hash index maps a priority straight to
+// its bucket's state (top segment, entries in it), so a Push touches one
+// index slot and writes into a segment; the heap holds the distinct
+// priorities themselves. The bucket of the least priority is kept out of the
+// index while it is the top, so expanding it touches no index slot at all.
+//
+// Memory: a bucket's stack is a linked list of 64-byte segments (15 nodes
 // each) in a ChunkedArray, so a growing stack never copies and its pages
 // come from the search's ChunkPool; emptied segments are recycled. Entries
-// cost 4.6 bytes in full segments, a bucket at least one segment. The
-// per-priority containers (heap, index) grow geometrically. Push is
-// allocation-free after Reserve(); without it Push grows the segments itself
-// and, like a std::vector, throws std::bad_alloc when out of memory.
+// cost 4.3 bytes in full segments, a bucket at least one segment, and each
+// distinct priority 25 bytes in the index and the heap (which grow
+// geometrically). Push is allocation-free for the segments after Reserve();
+// without it Push grows them itself and, like a std::vector, throws
+// std::bad_alloc when out of memory.
 // Not thread-safe.
 #ifndef KPLAN_CORE_PLANNING_OPEN_LIST_H_
 #define KPLAN_CORE_PLANNING_OPEN_LIST_H_
@@ -41,7 +48,9 @@ class OpenList {
 
   bool empty() const { return size_ == 0; }
   size_t size() const { return size_; }
-  // Bytes reserved by the segments, the buckets, the heap and the index.
+  // Distinct priorities held.
+  size_t priorities() const { return heap_.size(); }
+  // Bytes reserved by the segments, the heap and the index.
   size_t bytes() const { return segments_.bytes() + per_priority_bytes(); }
   // Bytes that Reserve(extra) and `extra` Push() calls may add at most: a
   // block of segments, and the per-priority containers doubling.
@@ -59,83 +68,95 @@ class OpenList {
   }
 
   void Push(double priority, uint32_t node) {
+    if (priority == 0) priority = 0.0;  // -0 and +0 are one priority
     const uint64_t key = Key(priority);
-    auto [it, inserted] = index_.try_emplace(key, 0);
-    if (inserted) {
-      uint32_t b;
-      if (!free_buckets_.empty()) {
-        b = free_buckets_.back();
-        free_buckets_.pop_back();
-      } else {
-        b = static_cast<uint32_t>(buckets_.size());
-        buckets_.emplace_back();
-      }
-      buckets_[b] = Bucket{priority == 0 ? 0.0 : priority, kNone};
-      it->second = b;
-      HeapPush(b);
+    if (size_++ == 0) {
+      HeapPush(priority);
+    } else if (key == top_key_) {
+      Append(top_, node);
+      return;
+    } else if (!(priority < heap_top_)) {
+      auto [it, inserted] = index_.try_emplace(key, Bucket{});
+      if (inserted) HeapPush(priority);
+      Append(it->second, node);
+      return;
+    } else {
+      // A new least priority (every indexed one is >= the top): the old top
+      // goes back into the index.
+      index_.emplace(top_key_, top_);
+      HeapPush(priority);
     }
-    Bucket& bucket = buckets_[it->second];
-    if (bucket.top == kNone || segments_[bucket.top].count == kSegmentNodes) {
-      const uint32_t s = NewSegment();
-      segments_[s].below = bucket.top;
-      segments_[s].count = 0;
-      bucket.top = s;
-    }
-    Segment& top = segments_[bucket.top];
-    top.nodes[top.count++] = node;
-    ++size_;
+    top_key_ = key;
+    heap_top_ = priority;
+    top_ = Bucket{};
+    Append(top_, node);
   }
 
   // REQUIRES: !empty().
-  double top_priority() const { return buckets_[heap_.front()].priority; }
+  double top_priority() const { return heap_top_; }
   uint32_t top_node() const {
-    const Segment& top = segments_[buckets_[heap_.front()].top];
-    return top.nodes[top.count - 1];
+    return segments_[top_.segment].nodes[top_.count - 1];
   }
 
   // Removes top_node(). REQUIRES: !empty().
   void Pop() {
-    const uint32_t b = heap_.front();
-    Bucket& bucket = buckets_[b];
-    const uint32_t s = bucket.top;
-    Segment& top = segments_[s];
     --size_;
-    if (--top.count > 0) return;
-    bucket.top = top.below;
-    top.below = free_segment_;  // the free list reuses the link
+    if (--top_.count > 0) return;
+    const uint32_t s = top_.segment;
+    top_.segment = segments_[s].below;
+    segments_[s].below = free_segment_;  // the free list reuses the link
     free_segment_ = s;
     ++free_segments_;
-    if (bucket.top == kNone) {
-      index_.erase(Key(bucket.priority));
-      HeapPop();
-      free_buckets_.push_back(b);
+    if (top_.segment != kNone) {
+      top_.count = kSegmentNodes;  // segments below the top are full
+      return;
     }
+    HeapPop();
+    if (heap_.empty()) {
+      top_key_ = kNoKey;
+      return;
+    }
+    heap_top_ = heap_.front();
+    top_key_ = Key(heap_top_);
+    auto it = index_.find(top_key_);
+    top_ = it->second;
+    index_.erase(it);
   }
 
  private:
   static constexpr uint32_t kNone = 0xFFFFFFFFu;
-  static constexpr uint32_t kSegmentNodes = 14;
+  // No double has these bits after Key() (a NaN payload priorities never
+  // carry).
+  static constexpr uint64_t kNoKey = ~uint64_t{0};
+  static constexpr uint32_t kSegmentNodes = 15;
   struct Segment {
     uint32_t below;  // next segment down the bucket's stack (or free list)
-    uint32_t count;  // nodes used
     uint32_t nodes[kSegmentNodes];
   };
   static_assert(sizeof(Segment) == 64);
   struct Bucket {
-    double priority = 0;
-    uint32_t top = kNone;  // segment on top of the stack
+    uint32_t segment = kNone;  // segment on top of the stack
+    uint32_t count = 0;        // nodes used in it
   };
-  // Per new priority: a bucket, a heap slot and an index slot.
+  // Per new priority: a heap slot and an index slot (key, bucket, control).
   static constexpr size_t kPriorityBytes =
-      sizeof(Bucket) + 2 * sizeof(uint32_t) + sizeof(uint64_t) + 1;
+      sizeof(double) + sizeof(uint64_t) + sizeof(Bucket) + 1;
 
   bool HasRoom(size_t extra) const {
     return free_segments_ >= extra || segments_.HasRoom(extra - free_segments_);
   }
   size_t per_priority_bytes() const {
-    return buckets_.capacity() * sizeof(Bucket) +
-           (heap_.capacity() + free_buckets_.capacity()) * sizeof(uint32_t) +
-           index_.capacity() * (sizeof(uint64_t) + sizeof(uint32_t) + 1);
+    return heap_.capacity() * sizeof(double) +
+           index_.capacity() * (sizeof(uint64_t) + sizeof(Bucket) + 1);
+  }
+  void Append(Bucket& bucket, uint32_t node) {
+    if (bucket.segment == kNone || bucket.count == kSegmentNodes) {
+      const uint32_t s = NewSegment();
+      segments_[s].below = bucket.segment;
+      bucket.segment = s;
+      bucket.count = 0;
+    }
+    segments_[bucket.segment].nodes[bucket.count++] = node;
   }
   uint32_t NewSegment() {
     if (free_segment_ != kNone) {
@@ -149,24 +170,21 @@ class OpenList {
   }
 
   static uint64_t Key(double priority) {
-    return std::bit_cast<uint64_t>(priority == 0 ? 0.0 : priority);
+    return std::bit_cast<uint64_t>(priority);
   }
-  bool Less(uint32_t a, uint32_t b) const {
-    return buckets_[a].priority < buckets_[b].priority;
-  }
-  void HeapPush(uint32_t b) {
+  void HeapPush(double p) {
     size_t i = heap_.size();
-    heap_.push_back(b);
+    heap_.push_back(p);
     while (i > 0) {
       const size_t parent = (i - 1) / 2;
-      if (!Less(b, heap_[parent])) break;
+      if (!(p < heap_[parent])) break;
       heap_[i] = heap_[parent];
       i = parent;
     }
-    heap_[i] = b;
+    heap_[i] = p;
   }
   void HeapPop() {
-    const uint32_t last = heap_.back();
+    const double last = heap_.back();
     heap_.pop_back();
     const size_t n = heap_.size();
     if (n == 0) return;
@@ -174,8 +192,8 @@ class OpenList {
     while (true) {
       size_t child = 2 * i + 1;
       if (child >= n) break;
-      if (child + 1 < n && Less(heap_[child + 1], heap_[child])) ++child;
-      if (!Less(heap_[child], last)) break;
+      if (child + 1 < n && heap_[child + 1] < heap_[child]) ++child;
+      if (!(heap_[child] < last)) break;
       heap_[i] = heap_[child];
       i = child;
     }
@@ -186,10 +204,12 @@ class OpenList {
   ChunkedArray<Segment> segments_;
   uint32_t free_segment_ = kNone;  // head of the recycled segments
   size_t free_segments_ = 0;
-  std::vector<Bucket> buckets_;
-  std::vector<uint32_t> free_buckets_;
-  std::vector<uint32_t> heap_;  // bucket ids, min-heap on priority
-  absl::flat_hash_map<uint64_t, uint32_t> index_;
+  // The least priority's bucket, held here rather than in index_.
+  uint64_t top_key_ = kNoKey;
+  double heap_top_ = 0;
+  Bucket top_;
+  std::vector<double> heap_;  // distinct priorities, min-heap
+  absl::flat_hash_map<uint64_t, Bucket> index_;  // every bucket but the top
 };
 
 }  // namespace kplan
