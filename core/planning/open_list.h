@@ -11,21 +11,21 @@
 // in decreasing action order, so sibling ties come out in increasing action
 // order.
 //
-// Layout, for a search's cache: the hash index maps a priority straight to
-// its bucket's state (top segment, entries in it), so a Push touches one
-// index slot and writes into a segment; the heap holds the distinct
-// priorities themselves. The bucket of the least priority is kept out of the
-// index while it is the top, so expanding it touches no index slot at all.
+// Layout, for a search's cache: the hash index (PriorityIndex) maps a
+// priority straight to its bucket's state (top segment, entries in it) in
+// one 16-byte slot, so a Push reads one cache line and writes into a segment;
+// the heap holds the distinct priorities themselves. The bucket of the least
+// priority is kept out of the index while it is the top, so expanding it
+// touches no index slot at all.
 //
 // Memory: a bucket's stack is a linked list of 64-byte segments (15 nodes
 // each) in a ChunkedArray, so a growing stack never copies and its pages
 // come from the search's ChunkPool; emptied segments are recycled. Entries
 // cost 4.3 bytes in full segments, a bucket at least one segment, and each
-// distinct priority 25 bytes in the index and the heap (which grow
-// geometrically). Push is allocation-free for the segments after Reserve();
-// without it Push grows them itself and, like a std::vector, throws
-// std::bad_alloc when out of memory.
-// Not thread-safe.
+// distinct priority 24 to 40 bytes in the index (at most half full) and the
+// heap, which grow geometrically. Push is allocation-free for the segments
+// after Reserve(); without it Push grows them itself and, like a std::vector,
+// throws std::bad_alloc when out of memory. Not thread-safe.
 #ifndef KPLAN_CORE_PLANNING_OPEN_LIST_H_
 #define KPLAN_CORE_PLANNING_OPEN_LIST_H_
 
@@ -34,9 +34,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "absl/container/flat_hash_map.h"
 #include "core/memory/chunk_pool.h"
 #include "core/memory/chunked_array.h"
+#include "core/planning/priority_index.h"
 
 namespace kplan {
 
@@ -76,20 +76,27 @@ class OpenList {
       Append(top_, node);
       return;
     } else if (!(priority < heap_top_)) {
-      auto [it, inserted] = index_.try_emplace(key, Bucket{});
+      auto [bucket, inserted] = index_.FindOrInsert(key, Bucket{kNone, 0});
       if (inserted) HeapPush(priority);
-      Append(it->second, node);
+      Append(*bucket, node);
       return;
     } else {
       // A new least priority (every indexed one is >= the top): the old top
       // goes back into the index.
-      index_.emplace(top_key_, top_);
+      index_.FindOrInsert(top_key_, top_);
       HeapPush(priority);
     }
     top_key_ = key;
     heap_top_ = priority;
-    top_ = Bucket{};
+    top_ = Bucket{kNone, 0};
     Append(top_, node);
+  }
+
+  // Starts fetching what a Push(priority, ...) will touch.
+  void Prefetch(double priority) const {
+    if (priority == 0) priority = 0.0;
+    const uint64_t key = Key(priority);
+    if (key != top_key_) index_.Prefetch(key);
   }
 
   // REQUIRES: !empty().
@@ -118,36 +125,32 @@ class OpenList {
     }
     heap_top_ = heap_.front();
     top_key_ = Key(heap_top_);
-    auto it = index_.find(top_key_);
-    top_ = it->second;
-    index_.erase(it);
+    top_ = index_.Take(top_key_);
   }
 
  private:
   static constexpr uint32_t kNone = 0xFFFFFFFFu;
   // No double has these bits after Key() (a NaN payload priorities never
   // carry).
-  static constexpr uint64_t kNoKey = ~uint64_t{0};
+  static constexpr uint64_t kNoKey = PriorityIndex::kEmptyKey;
   static constexpr uint32_t kSegmentNodes = 15;
   struct Segment {
     uint32_t below;  // next segment down the bucket's stack (or free list)
     uint32_t nodes[kSegmentNodes];
   };
   static_assert(sizeof(Segment) == 64);
-  struct Bucket {
-    uint32_t segment = kNone;  // segment on top of the stack
-    uint32_t count = 0;        // nodes used in it
-  };
-  // Per new priority: a heap slot and an index slot (key, bucket, control).
+  // segment: on top of the stack (kNone: none); count: nodes used in it.
+  using Bucket = PriorityIndex::Value;
+  // Per new priority: a heap slot and up to two index slots (half full).
   static constexpr size_t kPriorityBytes =
-      sizeof(double) + sizeof(uint64_t) + sizeof(Bucket) + 1;
+      sizeof(double) + 2 * PriorityIndex::kSlotBytes;
 
   bool HasRoom(size_t extra) const {
     return free_segments_ >= extra || segments_.HasRoom(extra - free_segments_);
   }
   size_t per_priority_bytes() const {
     return heap_.capacity() * sizeof(double) +
-           index_.capacity() * (sizeof(uint64_t) + sizeof(Bucket) + 1);
+           index_.capacity() * PriorityIndex::kSlotBytes;
   }
   void Append(Bucket& bucket, uint32_t node) {
     if (bucket.segment == kNone || bucket.count == kSegmentNodes) {
@@ -207,9 +210,9 @@ class OpenList {
   // The least priority's bucket, held here rather than in index_.
   uint64_t top_key_ = kNoKey;
   double heap_top_ = 0;
-  Bucket top_;
+  Bucket top_{kNone, 0};
   std::vector<double> heap_;  // distinct priorities, min-heap
-  absl::flat_hash_map<uint64_t, Bucket> index_;  // every bucket but the top
+  PriorityIndex index_;       // every bucket but the top
 };
 
 }  // namespace kplan

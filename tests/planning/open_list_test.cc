@@ -8,6 +8,7 @@
 #include <random>
 #include <vector>
 
+#include "core/planning/priority_index.h"
 #include "gtest/gtest.h"
 
 namespace kplan {
@@ -72,6 +73,36 @@ TEST(OpenListTest, SegmentsOfADrainedListAreReused) {
   while (!open.empty()) open.Pop();
   for (uint32_t n = 0; n < 300000; ++n) open.Push(n % 7, n);
   EXPECT_LT(open.bytes(), bytes + ChunkPool::kChunkBytes);
+}
+
+// The index behind the open list: inserts, lookups and backward-shift
+// erasures through growth, against std::map, with keys dense enough that
+// runs of probes wrap around and collide.
+TEST(PriorityIndexTest, AgreesWithAMapThroughGrowthAndErasure) {
+  std::mt19937_64 rng(5);
+  PriorityIndex index;
+  std::map<uint64_t, uint32_t> reference;
+  for (int step = 0; step < 300000; ++step) {
+    const bool grow = (step / 30000) % 2 == 0;
+    const uint64_t key = rng() % 5000;
+    if (rng() % 10 < (grow ? 7u : 3u)) {
+      auto [value, inserted] =
+          index.FindOrInsert(key, PriorityIndex::Value{uint32_t(step), 0});
+      ASSERT_EQ(inserted, reference.count(key) == 0) << step;
+      if (inserted) reference[key] = uint32_t(step);
+      ASSERT_EQ(value->segment, reference[key]) << step;
+    } else if (reference.count(key) != 0) {
+      ASSERT_EQ(index.Take(key).segment, reference[key]) << step;
+      reference.erase(key);
+    }
+    ASSERT_EQ(index.size(), reference.size());
+  }
+  for (const auto& [key, segment] : reference) {
+    auto [value, inserted] = index.FindOrInsert(key, {0, 0});
+    EXPECT_FALSE(inserted);
+    EXPECT_EQ(value->segment, segment);
+  }
+  EXPECT_LE(2 * index.size(), index.capacity());
 }
 
 }  // namespace
