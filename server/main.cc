@@ -115,6 +115,10 @@ ABSL_FLAG(int64_t, complexity_cache_bytes, int64_t{512} << 20,
 ABSL_FLAG(int64_t, arena_pool_bytes, int64_t{256} << 20,
           "Bytes of freed search-tree memory kept for the next searches, which "
           "then skip page faults (0: none)");
+ABSL_FLAG(int64_t, arena_prefault_bytes, int64_t{256} << 20,
+          "Bytes of search-tree memory mapped and faulted in at start-up and "
+          "kept in the pool (at most --arena_pool_bytes), so that the first "
+          "searches do not pay the page faults (0: none)");
 ABSL_FLAG(double, arena_pool_release_seconds, 10.0,
           "Kept search-tree memory that no search used for this long goes back "
           "to the system");
@@ -195,7 +199,8 @@ absl::Status CheckMemoryFlags() {
        {std::pair<const char*, int64_t>{"dp_cache_bytes",
                                         absl::GetFlag(FLAGS_dp_cache_bytes)},
         {"complexity_cache_bytes", absl::GetFlag(FLAGS_complexity_cache_bytes)},
-        {"arena_pool_bytes", absl::GetFlag(FLAGS_arena_pool_bytes)}}) {
+        {"arena_pool_bytes", absl::GetFlag(FLAGS_arena_pool_bytes)},
+        {"arena_prefault_bytes", absl::GetFlag(FLAGS_arena_prefault_bytes)}}) {
     if (value < 0) {
       return absl::InvalidArgumentError(
           absl::StrCat("--", name, " must be >= 0, got ", value));
@@ -431,6 +436,9 @@ int Run(Watchdog& watchdog) {
       static_cast<size_t>(absl::GetFlag(FLAGS_complexity_cache_bytes));
   caches.arena_pool_bytes =
       static_cast<size_t>(absl::GetFlag(FLAGS_arena_pool_bytes));
+  caches.arena_prefault_bytes =
+      std::min(static_cast<size_t>(absl::GetFlag(FLAGS_arena_prefault_bytes)),
+               caches.arena_pool_bytes);
   caches.arena_pool_release = std::chrono::milliseconds(static_cast<int64_t>(
       1000 * absl::GetFlag(FLAGS_arena_pool_release_seconds)));
   if (absl::Status s = kplan::server::ResolveMemoryCaps(limits, caches);
@@ -456,7 +464,15 @@ int Run(Watchdog& watchdog) {
     spdlog::info("metrics on http://{}:{}/metrics", absl::GetFlag(FLAGS_host),
                  metrics.port());
   }
+  const absl::Time prefault_start = absl::Now();
   kplan::server::PlannerService service(&tables, limits, caches, &metrics);
+  if (caches.arena_prefault_bytes > 0) {
+    spdlog::info(
+        "search memory: {} bytes mapped and faulted in in {} ms "
+        "(--arena_prefault_bytes)",
+        caches.arena_prefault_bytes,
+        absl::ToInt64Milliseconds(absl::Now() - prefault_start));
+  }
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();

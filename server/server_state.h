@@ -5,6 +5,7 @@
 #ifndef KPLAN_SERVER_SERVER_STATE_H_
 #define KPLAN_SERVER_SERVER_STATE_H_
 
+#include <algorithm>
 #include <chrono>
 #include <cstddef>
 #include <functional>
@@ -33,6 +34,10 @@ struct CacheSizes {
   // often the ones no search needed meanwhile are returned to the system.
   size_t arena_pool_bytes = size_t{256} << 20;
   std::chrono::milliseconds arena_pool_release{10000};
+  // Of the pool, bytes mapped and faulted in at start-up and never released,
+  // so that the first searches do not pay the page faults (kplan-server's
+  // --arena_prefault_bytes; 0 here, for in-process servers and tests).
+  size_t arena_prefault_bytes = 0;
 };
 
 struct ServerState {
@@ -53,6 +58,8 @@ struct ServerState {
         memory(RequestMemory(limits, caches)),
         chunk_pool(std::make_shared<ChunkPool>(caches.arena_pool_bytes)),
         pool_releaser(chunk_pool, caches.arena_pool_release) {
+    chunk_pool->Prefault(
+        std::min(caches.arena_prefault_bytes, caches.arena_pool_bytes));
     metrics->SetArenaPoolSource([pool = chunk_pool] {
       return static_cast<double>(pool->retained_bytes());
     });

@@ -72,14 +72,42 @@ void ChunkPool::Give(void* chunk) {
   Free(chunk);
 }
 
+size_t ChunkPool::Prefault(size_t bytes) {
+  size_t added = 0;
+  while (added + kChunkBytes <= bytes) {
+    {
+      std::lock_guard lock(mu_);
+      if (free_.size() >= max_chunks_) break;
+    }
+    void* chunk = Allocate();
+    if (chunk == nullptr) break;
+    // One write per 4 KiB page faults it in (a whole huge page at once where
+    // the kernel backs the block by one).
+    auto* bytes_of = static_cast<volatile char*>(chunk);
+    for (size_t off = 0; off < kChunkBytes; off += 4096) bytes_of[off] = 0;
+    std::lock_guard lock(mu_);
+    if (free_.size() >= max_chunks_) {
+      Free(chunk);
+      break;
+    }
+    free_.push_back(chunk);
+    ++kept_;
+    added += kChunkBytes;
+  }
+  return added;
+}
+
 size_t ChunkPool::ReleaseIdle() {
   std::vector<void*> idle;
   {
     std::lock_guard lock(mu_);
     // The last-given blocks are the warmest; the low-water mark counts the
-    // ones at the bottom that stayed unused the whole interval.
-    idle.assign(free_.begin(), free_.begin() + low_water_);
-    free_.erase(free_.begin(), free_.begin() + low_water_);
+    // ones at the bottom that stayed unused the whole interval. Prefaulted
+    // blocks stay, however idle.
+    const size_t spare = free_.size() > kept_ ? free_.size() - kept_ : 0;
+    const size_t n = std::min(low_water_, spare);
+    idle.assign(free_.begin(), free_.begin() + n);
+    free_.erase(free_.begin(), free_.begin() + n);
     low_water_ = free_.size();
   }
   for (void* p : idle) Free(p);

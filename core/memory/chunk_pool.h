@@ -11,6 +11,11 @@
 // the blocks no search needed since the previous call, so an idle process
 // shrinks back to its live memory.
 //
+// Prefault() takes blocks ahead of any search and touches every page, so
+// that even a process's first search finds its memory mapped and backed
+// (this is most of a cold search's extra time where page faults are dear);
+// ReleaseIdle() keeps at least that many.
+//
 // Retained blocks are not charged to any search's memory budget: an owner
 // bounding total memory adds max_bytes() to its sum. Blocks are 2 MiB
 // aligned; on Linux each is its own mapping (advised as a transparent huge
@@ -46,8 +51,14 @@ class ChunkPool {
   static void* Allocate();
   static void Free(void* chunk);
 
+  // Maps and touches up to `bytes` of blocks (at most max_bytes() retained
+  // in all) and keeps them: ReleaseIdle() never goes below the blocks
+  // prefaulted. Returns the bytes added; fewer when out of memory.
+  size_t Prefault(size_t bytes);
+
   // Frees the retained blocks that no Take() needed since the previous call
-  // (the free list's low-water mark); returns how many.
+  // (the free list's low-water mark), down to the prefaulted count; returns
+  // how many.
   size_t ReleaseIdle();
 
   size_t max_bytes() const { return max_chunks_ * kChunkBytes; }
@@ -58,6 +69,7 @@ class ChunkPool {
   mutable std::mutex mu_;
   std::vector<void*> free_;  // guarded by mu_
   size_t low_water_ = 0;     // guarded by mu_; min free_.size() since release
+  size_t kept_ = 0;          // guarded by mu_; blocks ReleaseIdle() keeps
 };
 
 }  // namespace kplan

@@ -20,6 +20,9 @@ data:
   FLAGS_dp_cache_bytes: "134217728"
   FLAGS_complexity_cache_bytes: "268435456"
   FLAGS_arena_pool_bytes: "268435456"
+  # All of the pool is faulted in at start-up (inside the memory request),
+  # so the pod's first search is as fast as later ones.
+  FLAGS_arena_prefault_bytes: "268435456"
   FLAGS_log_level: "info"
   # In-flight requests get this long after SIGTERM; keep it below
   # terminationGracePeriodSeconds minus the preStop delay.

@@ -58,6 +58,32 @@ TEST(ChunkPoolTest, ReleasesOnlyChunksIdleForAWholeInterval) {
   EXPECT_EQ(pool.retained_bytes(), 0u);
 }
 
+TEST(ChunkPoolTest, PrefaultedChunksStayThroughIdleReleases) {
+  ChunkPool pool(4 * kChunk);
+  // Asks for more than the pool retains: it stops at max_bytes().
+  EXPECT_EQ(pool.Prefault(6 * kChunk + 1), 4 * kChunk);
+  EXPECT_EQ(pool.retained_bytes(), 4 * kChunk);
+  EXPECT_EQ(pool.Prefault(kChunk), 0u);
+  EXPECT_EQ(pool.ReleaseIdle(), 0u);
+  EXPECT_EQ(pool.ReleaseIdle(), 0u);
+  EXPECT_EQ(pool.retained_bytes(), 4 * kChunk);
+  // Prefaulted chunks are handed out like any other (and readable).
+  auto* c = static_cast<char*>(pool.Take());
+  ASSERT_NE(c, nullptr);
+  c[kChunk - 1] = 1;
+  pool.Give(c);
+
+  // Of a pool partly prefaulted, only the blocks beyond the kept ones go.
+  ChunkPool partly(8 * kChunk);
+  EXPECT_EQ(partly.Prefault(2 * kChunk), 2 * kChunk);
+  std::vector<void*> chunks;
+  for (int i = 0; i < 5; ++i) chunks.push_back(partly.Take());
+  for (void* chunk : chunks) partly.Give(chunk);
+  EXPECT_EQ(partly.ReleaseIdle(), 0u);  // all five were in use
+  EXPECT_EQ(partly.ReleaseIdle(), 3u);
+  EXPECT_EQ(partly.retained_bytes(), 2 * kChunk);
+}
+
 TEST(ChunkPoolTest, SearchesWithAPoolFindTheSameAndGiveTheirChunksBack) {
   auto m = testing::MakeGrid(Eval1(12, GridActions::kFive));
   auto table = testing::MakeTestTable(5, 8, 7);

@@ -217,8 +217,9 @@ TEST(FaultTest, CancellationStormFreesSearchesAndMemory) {
 // returns what no search needed for a whole release interval.
 TEST(FaultTest, IdleSearchMemoryGoesBackToTheSystem) {
   if (kSanitized) GTEST_SKIP() << "RSS is not live memory under sanitizers";
-  testing::TestServer server(
-      {"--arena_pool_bytes=268435456", "--arena_pool_release_seconds=0.2"});
+  testing::TestServer server({"--arena_pool_bytes=268435456",
+                              "--arena_prefault_bytes=0",
+                              "--arena_pool_release_seconds=0.2"});
   ASSERT_TRUE(server.ok());
   const int64_t rss_before = RssBytes(server.process().pid());
   // Stops at its 96 MiB memory budget, having filled about 90 MiB of arena.
@@ -254,6 +255,31 @@ TEST(FaultTest, IdleSearchMemoryGoesBackToTheSystem) {
       absl::Seconds(20)))
       << "RSS " << rss / kMiB << " MiB, started at " << rss_before / kMiB
       << " MiB, search used " << arena / kMiB << " MiB";
+}
+
+// Memory prefaulted at start-up is kept through idle releases: the pool
+// drains down to it and no further.
+TEST(FaultTest, PrefaultedSearchMemoryIsKept) {
+  if (kSanitized) GTEST_SKIP() << "RSS is not live memory under sanitizers";
+  testing::TestServer server({"--arena_pool_bytes=268435456",
+                              "--arena_prefault_bytes=67108864",
+                              "--arena_pool_release_seconds=0.2"});
+  ASSERT_TRUE(server.ok());
+  EXPECT_EQ(Metric(server, "kplan_arena_pool_bytes"), 64.0 * kMiB);
+  EXPECT_GE(RssBytes(server.process().pid()), 64 * kMiB);
+  v1::CopsRequest request = BigCops(60, 100000, 1000);
+  request.mutable_budget()->set_max_memory_bytes(96 * kMiB);
+  grpc::ClientContext context;
+  context.set_deadline(In(absl::Seconds(120)));
+  auto reader = server.stub().Cops(&context, request);
+  v1::CopsResponse event;
+  while (reader->Read(&event)) {
+  }
+  EXPECT_TRUE(reader->Finish().ok());
+  // The search's further chunks go back; the prefaulted 64 MiB stay.
+  EXPECT_TRUE(WaitFor(
+      [&] { return Metric(server, "kplan_arena_pool_bytes") == 64.0 * kMiB; },
+      absl::Seconds(20)));
 }
 
 // ---------------------------------------------------------------------------
