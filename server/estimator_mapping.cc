@@ -113,4 +113,13 @@ absl::StatusOr<ResolvedEstimator> ResolveEstimator(const v1::Estimator& proto,
   return out;
 }
 
+absl::Status CheckTableCoversActions(const ResolvedEstimator& resolved,
+                                     int num_actions) {
+  if (resolved.table->alphabet() >= num_actions) return absl::OkStatus();
+  return absl::InvalidArgumentError(absl::StrFormat(
+      "estimator.table %s has alphabet %d, fewer symbols than the "
+      "automaton's %d actions",
+      resolved.table->name(), resolved.table->alphabet(), num_actions));
+}
+
 }  // namespace kplan::server

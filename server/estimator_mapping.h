@@ -29,6 +29,11 @@ struct ResolvedEstimator {
 absl::StatusOr<ResolvedEstimator> ResolveEstimator(const v1::Estimator& proto,
                                                    const CtmTableSet& tables);
 
+// INVALID_ARGUMENT unless the resolved BDM table has a symbol for each of
+// the automaton's actions (what every planning search needs).
+absl::Status CheckTableCoversActions(const ResolvedEstimator& resolved,
+                                     int num_actions);
+
 }  // namespace kplan::server
 
 #endif  // KPLAN_SERVER_ESTIMATOR_MAPPING_H_

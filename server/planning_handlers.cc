@@ -52,12 +52,10 @@ absl::StatusOr<ResolvedEstimator> SearchEstimator(const ServerState& state,
   absl::StatusOr<ResolvedEstimator> resolved =
       ResolveEstimator(proto, *state.tables);
   if (!resolved.ok()) return resolved.status();
-  if (resolved->table->alphabet() < automaton.num_actions()) {
-    return absl::InvalidArgumentError(absl::StrFormat(
-        "estimator.table %s has alphabet %d, fewer symbols than the "
-        "automaton's %d actions",
-        resolved->table->name(), resolved->table->alphabet(),
-        automaton.num_actions()));
+  if (absl::Status s =
+          CheckTableCoversActions(*resolved, automaton.num_actions());
+      !s.ok()) {
+    return s;
   }
   return resolved;
 }

@@ -98,12 +98,9 @@ absl::StatusOr<ValidScap> Validate(const ServerState& state,
       ResolveEstimator(request.estimator(), *state.tables);
   if (!estimator.ok()) return estimator.status();
   out.estimator = *std::move(estimator);
-  if (out.estimator.table->alphabet() < m.num_actions()) {
-    return absl::InvalidArgumentError(absl::StrFormat(
-        "estimator.table %s has alphabet %d, fewer symbols than the "
-        "automaton's %d actions",
-        out.estimator.table->name(), out.estimator.table->alphabet(),
-        m.num_actions()));
+  if (absl::Status s = CheckTableCoversActions(out.estimator, m.num_actions());
+      !s.ok()) {
+    return s;
   }
   out.stage_length =
       request.has_stage_length() ? request.stage_length() : kDefaultStageLength;

@@ -292,6 +292,14 @@ std::vector<Case> Catalogue() {
        },
        kInvalid,
        {"estimator.table syn-b4", "alphabet 4", "5 actions"}},
+      {"table alphabet below the action count, Scap",
+       Rpc::kScap,
+       [](C& c, P&, S&) {
+         c.mutable_automaton()->mutable_grid()->set_actions(
+             v1::GRID_ACTION_SET_FIVE);
+       },
+       kInvalid,
+       {"estimator.table syn-b4", "alphabet 4", "5 actions"}},
       {"table name of 9000 bytes with control characters",
        Rpc::kPlan,
        [](C& c, P&, S&) { c.mutable_estimator()->set_table(HostileName()); },
