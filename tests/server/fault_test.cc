@@ -213,6 +213,21 @@ TEST(FaultTest, CancellationStormFreesSearchesAndMemory) {
   EXPECT_EQ(solutions, 5);
 }
 
+// Runs eval1(60) COPS until its 96 MiB memory budget stops it (having
+// filled about 90 MiB of arena); returns the status, the memory it held.
+grpc::Status CopsToMemoryBudget(testing::TestServer& server, int64_t* held) {
+  v1::CopsRequest request = BigCops(60, 100000, 1000);
+  request.mutable_budget()->set_max_memory_bytes(96 * kMiB);
+  grpc::ClientContext context;
+  context.set_deadline(In(absl::Seconds(120)));
+  auto reader = server.stub().Cops(&context, request);
+  v1::CopsResponse event;
+  while (reader->Read(&event)) {
+    if (event.has_summary()) *held = event.summary().progress().memory_bytes();
+  }
+  return reader->Finish();
+}
+
 // The chunk pool keeps a finished search's arena for the next search, and
 // returns what no search needed for a whole release interval.
 TEST(FaultTest, IdleSearchMemoryGoesBackToTheSystem) {
@@ -222,19 +237,9 @@ TEST(FaultTest, IdleSearchMemoryGoesBackToTheSystem) {
                               "--arena_pool_release_seconds=0.2"});
   ASSERT_TRUE(server.ok());
   const int64_t rss_before = RssBytes(server.process().pid());
-  // Stops at its 96 MiB memory budget, having filled about 90 MiB of arena.
-  v1::CopsRequest request = BigCops(60, 100000, 1000);
-  request.mutable_budget()->set_max_memory_bytes(96 * kMiB);
-  grpc::ClientContext context;
-  context.set_deadline(In(absl::Seconds(120)));
-  auto reader = server.stub().Cops(&context, request);
-  v1::CopsResponse event;
   int64_t arena = 0;
-  while (reader->Read(&event)) {
-    if (event.has_summary()) arena = event.summary().progress().memory_bytes();
-  }
   // A budget stop is a normal end of the stream.
-  const grpc::Status status = reader->Finish();
+  const grpc::Status status = CopsToMemoryBudget(server, &arena);
   EXPECT_TRUE(status.ok()) << status.error_message();
   ASSERT_GE(arena, 64 * kMiB);
   // The gauge shows what the pool keeps (until the next release empties it).
@@ -267,15 +272,8 @@ TEST(FaultTest, PrefaultedSearchMemoryIsKept) {
   ASSERT_TRUE(server.ok());
   EXPECT_EQ(Metric(server, "kplan_arena_pool_bytes"), 64.0 * kMiB);
   EXPECT_GE(RssBytes(server.process().pid()), 64 * kMiB);
-  v1::CopsRequest request = BigCops(60, 100000, 1000);
-  request.mutable_budget()->set_max_memory_bytes(96 * kMiB);
-  grpc::ClientContext context;
-  context.set_deadline(In(absl::Seconds(120)));
-  auto reader = server.stub().Cops(&context, request);
-  v1::CopsResponse event;
-  while (reader->Read(&event)) {
-  }
-  EXPECT_TRUE(reader->Finish().ok());
+  int64_t held = 0;
+  EXPECT_TRUE(CopsToMemoryBudget(server, &held).ok());
   // The search's further chunks go back; the prefaulted 64 MiB stay.
   EXPECT_TRUE(WaitFor(
       [&] { return Metric(server, "kplan_arena_pool_bytes") == 64.0 * kMiB; },
