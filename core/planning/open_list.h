@@ -48,8 +48,6 @@ class OpenList {
 
   bool empty() const { return size_ == 0; }
   size_t size() const { return size_; }
-  // Distinct priorities held.
-  size_t priorities() const { return heap_.size(); }
   // Bytes reserved by the segments, the heap and the index.
   size_t bytes() const { return segments_.bytes() + per_priority_bytes(); }
   // Bytes that Reserve(extra) and `extra` Push() calls may add at most: a
@@ -68,7 +66,7 @@ class OpenList {
   }
 
   void Push(double priority, uint32_t node) {
-    if (priority == 0) priority = 0.0;  // -0 and +0 are one priority
+    priority = Canonical(priority);
     const uint64_t key = Key(priority);
     if (size_++ == 0) {
       HeapPush(priority);
@@ -94,8 +92,7 @@ class OpenList {
 
   // Starts fetching what a Push(priority, ...) will touch.
   void Prefetch(double priority) const {
-    if (priority == 0) priority = 0.0;
-    const uint64_t key = Key(priority);
+    const uint64_t key = Key(Canonical(priority));
     if (key != top_key_) index_.Prefetch(key);
   }
 
@@ -172,6 +169,10 @@ class OpenList {
     return static_cast<uint32_t>(segments_.PushBack(Segment{}));
   }
 
+  // -0 and +0 are one priority.
+  static double Canonical(double priority) {
+    return priority == 0 ? 0.0 : priority;
+  }
   static uint64_t Key(double priority) {
     return std::bit_cast<uint64_t>(priority);
   }
