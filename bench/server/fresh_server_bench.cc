@@ -14,20 +14,17 @@
 #include "grpcpp/grpcpp.h"
 #include "kplan/v1/planner.grpc.pb.h"
 #include "support/server_process.h"
+#include "support/test_tables.h"
 
 namespace kplan {
 namespace {
 
-std::string SharedDir() {
-  const char* env = std::getenv("KPLAN_SHARED_DIR");
-  return env != nullptr ? env : KPLAN_SHARED_DIR;
-}
-
 // The table flag and name: the published table if present, else kplan's.
 std::pair<std::string, std::string> Table() {
-  const std::string published = SharedDir() + "/ctm/ctm-b4-d12.tsv";
+  const std::string shared = testing::SharedDir();
+  const std::string published = shared + "/ctm/ctm-b4-d12.tsv";
   std::error_code ec;
-  if (std::filesystem::exists(published, ec)) {
+  if (!shared.empty() && std::filesystem::exists(published, ec)) {
     return {"--ctm_tables=" + published, "ctm-b4-d12"};
   }
   return {"--ctm_tables=", "kplan-b4-d12"};
