@@ -1,8 +1,13 @@
 #include "server/metrics.h"
 
+#include <netdb.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <chrono>
 #include <cstdio>
+#include <thread>
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
@@ -26,6 +31,25 @@ double ResidentBytes() {
   const int n = std::fscanf(f, "%ld %ld", &size, &resident);
   std::fclose(f);
   return n == 2 ? static_cast<double>(resident) * sysconf(_SC_PAGESIZE) : 0;
+}
+
+// Connects to host:port and hangs up at once (failures are ignored).
+void Knock(const std::string& host, int port) {
+  addrinfo hints{};
+  hints.ai_socktype = SOCK_STREAM;
+  addrinfo* found = nullptr;
+  if (getaddrinfo(host.c_str(), std::to_string(port).c_str(), &hints, &found) !=
+      0) {
+    return;
+  }
+  for (addrinfo* a = found; a != nullptr; a = a->ai_next) {
+    const int fd = socket(a->ai_family, a->ai_socktype, a->ai_protocol);
+    if (fd < 0) continue;
+    const bool connected = connect(fd, a->ai_addr, a->ai_addrlen) == 0;
+    close(fd);
+    if (connected) break;
+  }
+  freeaddrinfo(found);
 }
 
 }  // namespace
@@ -91,7 +115,36 @@ void Metrics::SetArenaPoolSource(std::function<double()> retained_bytes) {
   pool_source_ = std::move(retained_bytes);
 }
 
+// civetweb's listener waits for connections in 2-second polls and sees
+// that it should stop only when one ends, so destroying the exposer took up
+// to 2 s after the server had stopped (every shutdown, every test server).
+// Knocking on the port until it is gone ends the wait at once.
+Metrics::~Metrics() {
+  if (exposer_ == nullptr) return;
+  const int bound = port();
+  // A wildcard address is reached through loopback; getaddrinfo takes
+  // IPv6 addresses without brackets.
+  std::string host = host_;
+  if (host.size() > 2 && host.front() == '[' && host.back() == ']') {
+    host = host.substr(1, host.size() - 2);
+  }
+  if (host.empty() || host == "0.0.0.0") host = "127.0.0.1";
+  if (host == "::") host = "::1";
+  std::atomic<bool> stopped{false};
+  std::thread knocker([&] {
+    // Bounded: at worst the listener ends its poll by itself.
+    for (int i = 0; i < 400 && !stopped.load(); ++i) {
+      Knock(host, bound);
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+  });
+  exposer_.reset();
+  stopped.store(true);
+  knocker.join();
+}
+
 absl::Status Metrics::Serve(const std::string& host, int port) {
+  host_ = host;
   try {
     // prometheus-cpp (civetweb) reports bind failures by throwing.
     exposer_ =

@@ -33,6 +33,10 @@ namespace kplan::server {
 class Metrics {
  public:
   Metrics();
+  // Stops the exposer promptly (see WakeListener in metrics.cc).
+  ~Metrics();
+  Metrics(const Metrics&) = delete;
+  Metrics& operator=(const Metrics&) = delete;
 
   // Serves /metrics on host:port (0: a free port). Call once.
   absl::Status Serve(const std::string& host, int port);
@@ -62,6 +66,7 @@ class Metrics {
   std::mutex pool_mu_;
   std::function<double()> pool_source_;  // guarded by pool_mu_
   std::shared_ptr<ScrapeHook> hook_;
+  std::string host_;  // what Serve() listens on
   std::unique_ptr<prometheus::Exposer> exposer_;
 };
 

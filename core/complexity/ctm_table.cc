@@ -27,8 +27,13 @@ absl::StatusOr<CtmTable> CtmTable::FromCounts(std::string name,
   const int m = index.alphabet();
   const double log_halting =
       std::log2(static_cast<double>(counts.halting_weight));
+  // log2 |halting| + log2 (size of the class of a string with d labels).
+  double offset[kMaxAlphabet + 1];
+  for (int d = 1; d <= m; ++d) {
+    offset[d] =
+        log_halting + std::log2(static_cast<double>(CtmClassSize(m, d)));
+  }
   std::vector<std::vector<double>> values;
-  Symbol s[NormalizedIndex::kMaxLength];
   for (int n = 1; n <= index.max_length(); ++n) {
     const std::vector<uint64_t>& c = counts.counts[n - 1];
     std::vector<double> row(index.Size(n),
@@ -36,12 +41,8 @@ absl::StatusOr<CtmTable> CtmTable::FromCounts(std::string name,
     bool any = false;
     for (uint32_t i = 0; i < row.size(); ++i) {
       if (c[i] == 0) continue;
-      index.StringAt(n, i, s);
-      int distinct = 0;
-      for (int j = 0; j < n; ++j) distinct = std::max<int>(distinct, s[j] + 1);
-      row[i] = log_halting +
-               std::log2(static_cast<double>(CtmClassSize(m, distinct))) -
-               std::log2(static_cast<double>(c[i]));
+      row[i] =
+          offset[index.Distinct(n, i)] - std::log2(static_cast<double>(c[i]));
       any = true;
     }
     if (!any) break;

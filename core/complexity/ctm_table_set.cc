@@ -1,8 +1,11 @@
 #include "core/complexity/ctm_table_set.h"
 
 #include <algorithm>
+#include <atomic>
 #include <filesystem>
 #include <system_error>
+#include <thread>
+#include <vector>
 
 #include "absl/status/status.h"
 #include "absl/strings/match.h"
@@ -34,8 +37,33 @@ absl::Status CtmTableSet::AddDirectory(const std::string& dir) {
                                             Quote(dir), ": ", ec.message()));
   }
   std::sort(paths.begin(), paths.end());
-  for (const std::string& path : paths) {
-    if (absl::Status s = AddFile(path); !s.ok()) return s;
+  // Files are decoded on up to hardware_concurrency threads (start-up time
+  // is mostly decoding) and added in name order, so the set, and the first
+  // error reported, do not depend on the threads.
+  std::vector<absl::StatusOr<CtmTable>> loaded;
+  loaded.reserve(paths.size());
+  for (size_t i = 0; i < paths.size(); ++i) {
+    loaded.emplace_back(absl::UnknownError("not loaded"));
+  }
+  std::atomic<size_t> next{0};
+  auto work = [&] {
+    for (size_t i; (i = next.fetch_add(1)) < paths.size();) {
+      loaded[i] = LoadCtmTable(paths[i]);
+    }
+  };
+  const size_t threads = std::min<size_t>(
+      paths.size(), std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<std::thread> pool;
+  for (size_t t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  for (size_t i = 0; i < paths.size(); ++i) {
+    if (!loaded[i].ok()) return loaded[i].status();
+    if (absl::Status s = Add(
+            std::make_shared<const CtmTable>(*std::move(loaded[i])), paths[i]);
+        !s.ok()) {
+      return s;
+    }
   }
   return absl::OkStatus();
 }

@@ -18,8 +18,9 @@ namespace kplan {
 
 class CtmTableSet {
  public:
-  // Loads every *.kctm and *.tsv file of `dir` (not recursive), in name
-  // order. NOT_FOUND if the directory does not exist.
+  // Loads every *.kctm and *.tsv file of `dir` (not recursive): decoded on
+  // parallel threads, added in name order. NOT_FOUND if the directory does
+  // not exist.
   absl::Status AddDirectory(const std::string& dir);
   // Loads one file; ALREADY_EXISTS if a table of the same name is loaded
   // (the message names both files).

@@ -65,8 +65,7 @@ void IncrementalBdm::CompleteBlock(BdmPrefix& p, uint64_t code,
   p.chain = static_cast<uint32_t>(chain_.size());
 }
 
-BdmPrefix IncrementalBdm::Extend(const BdmPrefix& prefix, Symbol symbol) {
-  BdmPrefix p = prefix;
+void IncrementalBdm::ExtendInPlace(BdmPrefix& p, Symbol symbol) {
   ++p.length;
   const int l = config_.block;
   if (config_.partition == Partition::kCorrelated) {
@@ -84,7 +83,7 @@ BdmPrefix IncrementalBdm::Extend(const BdmPrefix& prefix, Symbol symbol) {
       CompleteBlock(p, raw,
                     table_->index().IndexOf(absl::MakeConstSpan(window, l)));
     }
-    return p;
+    return;
   }
   const int shift_bits = 4 * symbol;
   uint32_t label = static_cast<uint32_t>((p.code >> shift_bits) & 0xF);
@@ -103,7 +102,6 @@ BdmPrefix IncrementalBdm::Extend(const BdmPrefix& prefix, Symbol symbol) {
     p.open_length = 0;
     p.open_distinct = 0;
   }
-  return p;
 }
 
 bool IncrementalBdm::OpenBlockMayRepeat(const BdmPrefix& p, uint32_t first,

@@ -64,7 +64,15 @@ class IncrementalBdm {
 
   BdmPrefix Empty() const;
   // REQUIRES: symbol < table().alphabet().
-  BdmPrefix Extend(const BdmPrefix& prefix, Symbol symbol);
+  BdmPrefix Extend(const BdmPrefix& prefix, Symbol symbol) {
+    BdmPrefix p = prefix;
+    ExtendInPlace(p, symbol);
+    return p;
+  }
+  // Extend() over `prefix` itself: a search copies the parent's prefix to
+  // where the child is stored and extends it there, so no temporary's
+  // narrow stores are read back as one wide load (a store-forwarding stall).
+  void ExtendInPlace(BdmPrefix& prefix, Symbol symbol);
 
   // BDM of the prefix itself (0 for a prefix with no block yet).
   double Cost(const BdmPrefix& prefix) const;

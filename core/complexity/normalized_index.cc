@@ -41,11 +41,13 @@ absl::StatusOr<NormalizedIndex> NormalizedIndex::Create(int alphabet,
   // Walk the strings of each length in lexicographic order; the children of
   // consecutive strings are consecutive at the next length.
   index.first_child_.resize(max_length - 1);
-  std::vector<uint8_t> distinct_of(1, 1);  // length 1: "0" uses one label
+  index.distinct_.resize(max_length);
+  index.distinct_[0].assign(1, 1);  // length 1: "0" uses one label
   for (int n = 1; n < max_length; ++n) {
+    const std::vector<uint8_t>& distinct_of = index.distinct_[n - 1];
     std::vector<uint32_t>& first = index.first_child_[n - 1];
     first.resize(distinct_of.size());
-    std::vector<uint8_t> next_distinct;
+    std::vector<uint8_t>& next_distinct = index.distinct_[n];
     next_distinct.reserve(index.Size(n + 1));
     uint32_t next = 0;
     for (size_t i = 0; i < distinct_of.size(); ++i) {
@@ -55,7 +57,6 @@ absl::StatusOr<NormalizedIndex> NormalizedIndex::Create(int alphabet,
       if (k < alphabet) next_distinct.push_back(k + 1);
       next += static_cast<uint32_t>(std::min(k + 1, alphabet));
     }
-    distinct_of = std::move(next_distinct);
   }
   return index;
 }

@@ -70,6 +70,13 @@ class NormalizedIndex {
   // Writes the normalized string with `index` at `length` into out[0..length).
   void StringAt(int length, uint32_t index, Symbol* out) const;
 
+  // Number of distinct labels in the string with `index` at `length` (one
+  // byte per string, kept from Create's walk: loading a table reads it for
+  // every row, where StringAt would divide `length` times).
+  int Distinct(int length, uint32_t index) const {
+    return distinct_[length - 1][index];
+  }
+
   // Number of ways to fill `remaining` positions after a prefix that uses
   // `distinct` labels.
   uint64_t Completions(int remaining, int distinct) const {
@@ -84,6 +91,8 @@ class NormalizedIndex {
   std::vector<uint64_t> completions_;  // [remaining][distinct]
   // first_child_[n-1][i]: index at length n+1 of string i of length n + "0".
   std::vector<std::vector<uint32_t>> first_child_;
+  // distinct_[n-1][i]: labels used by string i of length n.
+  std::vector<std::vector<uint8_t>> distinct_;
 };
 
 }  // namespace kplan

@@ -18,24 +18,38 @@
 // priority is kept out of the index while it is the top, so expanding it
 // touches no index slot at all.
 //
+// Far entries: a push whose priority lies in a later bin (1/kBinsPerBit
+// wide) than the least priority's goes to that bin's FIFO list of
+// (priority, node) pairs instead: an append to one of a few thousand tails,
+// no index lookup. When the buckets run empty, the next non-empty bin moves
+// into them in push order, so the order is that of one exact queue (bins are
+// monotone in the priority, and a bin's entries are all older than any later
+// push of its priorities). About half a search's pushes are never popped:
+// they stay in their bins, and the index and heap hold one bin's priorities,
+// small enough to stay in cache.
+//
 // Memory: a bucket's stack is a linked list of 64-byte segments (15 nodes
 // each) in a ChunkedArray, so a growing stack never copies and its pages
 // come from the search's ChunkPool; emptied segments are recycled. Entries
 // cost 4.3 bytes in full segments, a bucket at least one segment, and each
 // distinct priority 24 to 40 bytes in the index (at most half full) and the
-// heap, which grow geometrically. Push is allocation-free for the segments
+// heap, which grow geometrically; a far entry costs 12.2 bytes (21 in a
+// 256-byte block, four cache lines fetched ahead as a bin moves), and the
+// bins a fixed 64 KiB. Push is allocation-free for the segments
 // after Reserve(); without it Push grows them itself and, like a std::vector,
 // throws std::bad_alloc when out of memory. Not thread-safe.
 #ifndef KPLAN_CORE_PLANNING_OPEN_LIST_H_
 #define KPLAN_CORE_PLANNING_OPEN_LIST_H_
 
+#include <algorithm>
 #include <bit>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "core/memory/chunk_pool.h"
-#include "core/memory/chunked_array.h"
+#include "core/memory/recycled_array.h"
 #include "core/planning/priority_index.h"
 
 namespace kplan {
@@ -44,31 +58,123 @@ class OpenList {
  public:
   // pool: where the segments' blocks come from (nullptr: own mappings); must
   // outlive the list.
-  explicit OpenList(ChunkPool* pool = nullptr) : segments_(pool) {}
+  explicit OpenList(ChunkPool* pool = nullptr)
+      : segments_(pool), far_blocks_(pool) {}
+
+  // Bins per unit of priority (a BDM bit): narrow enough that most children
+  // land in a later bin than their parent and a bin's priorities fit in
+  // cache; 4096 bins cover 64 bits before the overflow is redistributed.
+  // (On eval1(60), 1/64 measured best of 1/4, 1/16 and 1/64.)
+  static constexpr double kBinsPerBit = 64;
+  // Bytes of an entry in a far bin, rounded up (21 to a 256-byte block).
+  static constexpr size_t kFarEntryBytes = 13;
 
   bool empty() const { return size_ == 0; }
   size_t size() const { return size_; }
-  // Bytes reserved by the segments, the heap and the index.
-  size_t bytes() const { return segments_.bytes() + per_priority_bytes(); }
-  // Bytes that Reserve(extra) and `extra` Push() calls may add at most: a
-  // block of segments, and the per-priority containers doubling.
-  size_t growth_bound(size_t extra) const {
-    return (HasRoom(extra) ? 0 : ChunkPool::kChunkBytes) +
-           per_priority_bytes() + extra * kPriorityBytes;
+  // Bytes reserved by the segments, the far blocks, the heap and the index.
+  size_t bytes() const {
+    return segments_.bytes() + far_blocks_.bytes() + per_priority_bytes();
   }
-  // Makes `extra` Push() calls allocation-free for the segments; false when
-  // out of memory.
+  // Bytes that Reserve(extra), `extra` Push() calls and one Pop() may add at
+  // most: a block of segments and one of far blocks, the per-priority
+  // containers doubling, and when the buckets are about to run empty, the
+  // next bin's move into them (a segment and a priority per entry at most).
+  size_t growth_bound(size_t extra) const {
+    const size_t moved = NextMoveSize();
+    return (segments_.HasRoom(extra + moved) ? 0 : ChunkPool::kChunkBytes) +
+           (far_blocks_.HasRoom(extra + moved) ? 0 : ChunkPool::kChunkBytes) +
+           per_priority_bytes() + (extra + moved) * kPriorityBytes +
+           moved * sizeof(Segment);
+  }
+  // Makes `extra` Push() calls and one Pop() allocation-free for the
+  // segments and far blocks; false when out of memory.
   bool Reserve(size_t extra) {
-    while (!HasRoom(extra)) {
-      if (!segments_.Grow()) return false;
-    }
-    return true;
+    extra += NextMoveSize();
+    return segments_.Reserve(extra) && far_blocks_.Reserve(extra);
   }
 
   void Push(double priority, uint32_t node) {
     priority = Canonical(priority);
+    const int64_t bin = BinOf(priority);
+    ++size_;
+    if (bin > near_bin_) {
+      if (near_size_ > 0) {
+        FarPush(bin, priority, node);
+        return;
+      }
+      // Everything is empty: the bins start over at this one.
+      near_bin_ = base_ = bin;
+    }
+    NearPush(priority, node);
+  }
+
+  // Starts fetching what a Push(priority, ...) will touch.
+  void Prefetch(double priority) const {
+    priority = Canonical(priority);
     const uint64_t key = Key(priority);
-    if (size_++ == 0) {
+    if (key != top_key_ && BinOf(priority) <= near_bin_) index_.Prefetch(key);
+  }
+
+  // REQUIRES: !empty().
+  double top_priority() const { return heap_top_; }
+  uint32_t top_node() const {
+    return segments_[top_.segment].nodes[top_.count - 1];
+  }
+
+  // Removes top_node(). REQUIRES: !empty().
+  void Pop() {
+    --size_;
+    NearPop();
+    if (near_size_ == 0 && size_ > 0) MoveNextBin();
+  }
+
+ private:
+  static constexpr uint32_t kNone = RecycledArray<int>::kNone;
+  // No double has these bits after Key() (a NaN payload priorities never
+  // carry).
+  static constexpr uint64_t kNoKey = PriorityIndex::kEmptyKey;
+  static constexpr uint32_t kSegmentNodes = 15;
+  // A bucket's stack of nodes.
+  struct Segment {
+    uint32_t below;  // next segment down the stack (or the free list)
+    uint32_t nodes[kSegmentNodes];
+  };
+  static_assert(sizeof(Segment) == 64);
+  static constexpr uint32_t kFarNodes = 21;
+  // A bin's queue of (priority, node), four cache lines.
+  struct FarBlock {
+    uint32_t next;  // next block of the queue (or the free list)
+    uint32_t nodes[kFarNodes];
+    double priorities[kFarNodes];
+  };
+  static_assert(sizeof(FarBlock) == 256);
+  static_assert(kFarEntryBytes * kFarNodes >= sizeof(FarBlock));
+  // A bin: a queue of far blocks.
+  struct Bin {
+    uint32_t head = kNone;
+    uint32_t tail = kNone;
+    uint32_t tail_count = 0;  // entries in the tail block
+    uint32_t size = 0;        // entries in the bin
+  };
+  // Bins [base_, base_ + kBins) have their own queues; later ones share
+  // overflow_, which is redistributed when the window is used up.
+  static constexpr int64_t kBins = 4096;
+  // segment: on top of the stack (kNone: none); count: nodes used in it.
+  using Bucket = PriorityIndex::Value;
+  // Per new priority: a heap slot and up to two index slots (half full).
+  static constexpr size_t kPriorityBytes =
+      sizeof(double) + 2 * PriorityIndex::kSlotBytes;
+
+  // The least priority's bin holds the buckets; later bins are far.
+  static int64_t BinOf(double priority) {
+    // Monotone in the priority (rounding and truncation both are).
+    const double x = priority * kBinsPerBit;
+    return x < 4e18 ? static_cast<int64_t>(x) : int64_t{4000000000000000000};
+  }
+
+  void NearPush(double priority, uint32_t node) {
+    const uint64_t key = Key(priority);
+    if (near_size_++ == 0) {
       HeapPush(priority);
     } else if (key == top_key_) {
       Append(top_, node);
@@ -89,28 +195,12 @@ class OpenList {
     top_ = Bucket{kNone, 0};
     Append(top_, node);
   }
-
-  // Starts fetching what a Push(priority, ...) will touch.
-  void Prefetch(double priority) const {
-    const uint64_t key = Key(Canonical(priority));
-    if (key != top_key_) index_.Prefetch(key);
-  }
-
-  // REQUIRES: !empty().
-  double top_priority() const { return heap_top_; }
-  uint32_t top_node() const {
-    return segments_[top_.segment].nodes[top_.count - 1];
-  }
-
-  // Removes top_node(). REQUIRES: !empty().
-  void Pop() {
-    --size_;
+  void NearPop() {
+    --near_size_;
     if (--top_.count > 0) return;
     const uint32_t s = top_.segment;
     top_.segment = segments_[s].below;
-    segments_[s].below = free_segment_;  // the free list reuses the link
-    free_segment_ = s;
-    ++free_segments_;
+    segments_.Free(s);
     if (top_.segment != kNone) {
       top_.count = kSegmentNodes;  // segments below the top are full
       return;
@@ -124,51 +214,106 @@ class OpenList {
     top_key_ = Key(heap_top_);
     top_ = index_.Take(top_key_);
   }
-
- private:
-  static constexpr uint32_t kNone = 0xFFFFFFFFu;
-  // No double has these bits after Key() (a NaN payload priorities never
-  // carry).
-  static constexpr uint64_t kNoKey = PriorityIndex::kEmptyKey;
-  static constexpr uint32_t kSegmentNodes = 15;
-  struct Segment {
-    uint32_t below;  // next segment down the bucket's stack (or free list)
-    uint32_t nodes[kSegmentNodes];
-  };
-  static_assert(sizeof(Segment) == 64);
-  // segment: on top of the stack (kNone: none); count: nodes used in it.
-  using Bucket = PriorityIndex::Value;
-  // Per new priority: a heap slot and up to two index slots (half full).
-  static constexpr size_t kPriorityBytes =
-      sizeof(double) + 2 * PriorityIndex::kSlotBytes;
-
-  bool HasRoom(size_t extra) const {
-    return free_segments_ >= extra || segments_.HasRoom(extra - free_segments_);
-  }
-  size_t per_priority_bytes() const {
-    return heap_.capacity() * sizeof(double) +
-           index_.capacity() * PriorityIndex::kSlotBytes;
-  }
   void Append(Bucket& bucket, uint32_t node) {
     if (bucket.segment == kNone || bucket.count == kSegmentNodes) {
-      const uint32_t s = NewSegment();
+      const uint32_t s = segments_.New();
       segments_[s].below = bucket.segment;
       bucket.segment = s;
       bucket.count = 0;
     }
     segments_[bucket.segment].nodes[bucket.count++] = node;
   }
-  uint32_t NewSegment() {
-    if (free_segment_ != kNone) {
-      const uint32_t s = free_segment_;
-      free_segment_ = segments_[s].below;
-      --free_segments_;
-      return s;
+
+  Bin& BinFor(int64_t bin) {
+    return bin - base_ < kBins ? bins_[bin - base_] : overflow_;
+  }
+  void FarPush(int64_t bin, double priority, uint32_t node) {
+    Bin& b = BinFor(bin);
+    if (b.tail == kNone || b.tail_count == kFarNodes) {
+      const uint32_t f = far_blocks_.New();
+      far_blocks_[f].next = kNone;
+      if (b.tail == kNone) {
+        b.head = f;
+      } else {
+        far_blocks_[b.tail].next = f;
+      }
+      b.tail = f;
+      b.tail_count = 0;
     }
-    // Searches reserve ahead; other callers grow here, as a vector would.
-    return static_cast<uint32_t>(segments_.PushBack(Segment{}));
+    FarBlock& block = far_blocks_[b.tail];
+    block.nodes[b.tail_count] = node;
+    block.priorities[b.tail_count++] = priority;
+    ++b.size;
+    ++far_size_;
+  }
+  // Calls f(priority, node) for the bin's entries in push order, giving its
+  // blocks back as it goes, and leaves the bin empty.
+  template <typename F>
+  void Drain(Bin& bin, F f) {
+    const Bin taken = bin;
+    bin = Bin{};
+    far_size_ -= taken.size;
+    uint32_t left = taken.size;
+    for (uint32_t b = taken.head; b != kNone;) {
+      const FarBlock& block = far_blocks_[b];
+      const uint32_t next = block.next;
+      // Blocks are scattered: fetch the next while this one moves.
+      if (next != kNone) {
+        const char* line = reinterpret_cast<const char*>(&far_blocks_[next]);
+        for (size_t i = 0; i < sizeof(FarBlock); i += 64) {
+          __builtin_prefetch(line + i);
+        }
+      }
+      const uint32_t n = std::min(left, kFarNodes);
+      for (uint32_t i = 0; i < n; ++i) f(block.priorities[i], block.nodes[i]);
+      left -= n;
+      far_blocks_.Free(b);
+      b = next;
+    }
+  }
+  // The first non-empty bin after near_bin_ in the window, or kBins.
+  int64_t NextBinSlot() const {
+    for (int64_t i = near_bin_ + 1 - base_; i < kBins; ++i) {
+      if (bins_[i].size > 0) return i;
+    }
+    return kBins;
+  }
+  // Entries the next Pop() may move (far blocks or segments it may take).
+  size_t NextMoveSize() const {
+    if (near_size_ > 1 || far_size_ == 0) return 0;
+    const int64_t i = NextBinSlot();
+    // From the overflow: its entries go back into bins, then one bin of them
+    // into the buckets.
+    return i < kBins ? bins_[i].size : 2 * size_t{overflow_.size};
+  }
+  // REQUIRES: the buckets are empty and some bin is not.
+  void MoveNextBin() {
+    int64_t i = NextBinSlot();
+    if (i == kBins) {
+      // The window is used up: it restarts at the overflow's least bin.
+      int64_t least = BinOf(std::numeric_limits<double>::infinity());
+      uint32_t left = overflow_.size;
+      for (uint32_t b = overflow_.head; b != kNone; b = far_blocks_[b].next) {
+        const uint32_t n = std::min(left, kFarNodes);
+        for (uint32_t j = 0; j < n; ++j) {
+          least = std::min(least, BinOf(far_blocks_[b].priorities[j]));
+        }
+        left -= n;
+      }
+      base_ = least;
+      near_bin_ = least - 1;
+      Drain(overflow_,
+            [this](double p, uint32_t node) { FarPush(BinOf(p), p, node); });
+      i = 0;
+    }
+    near_bin_ = base_ + i;
+    Drain(bins_[i], [this](double p, uint32_t node) { NearPush(p, node); });
   }
 
+  size_t per_priority_bytes() const {
+    return heap_.capacity() * sizeof(double) +
+           index_.capacity() * PriorityIndex::kSlotBytes;
+  }
   // -0 and +0 are one priority.
   static double Canonical(double priority) {
     return priority == 0 ? 0.0 : priority;
@@ -204,10 +349,15 @@ class OpenList {
     heap_[i] = last;
   }
 
-  size_t size_ = 0;
-  ChunkedArray<Segment> segments_;
-  uint32_t free_segment_ = kNone;  // head of the recycled segments
-  size_t free_segments_ = 0;
+  size_t size_ = 0;       // entries in all
+  size_t near_size_ = 0;  // entries in the buckets
+  size_t far_size_ = 0;   // entries in the bins
+  int64_t near_bin_ = 0;  // the bin of every bucket's priority, or later
+  int64_t base_ = 0;      // bins_[i] is bin base_ + i
+  std::vector<Bin> bins_ = std::vector<Bin>(kBins);
+  Bin overflow_;  // bins from base_ + kBins on, in push order
+  RecycledArray<Segment> segments_;
+  RecycledArray<FarBlock> far_blocks_;
   // The least priority's bucket, held here rather than in index_.
   uint64_t top_key_ = kNoKey;
   double heap_top_ = 0;

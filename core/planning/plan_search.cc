@@ -159,7 +159,8 @@ PlanSearch::PlanSearch(std::shared_ptr<const Automaton> automaton,
 }
 
 size_t PlanSearch::bytes_per_node() const {
-  return sizeof(SearchNode) + sizeof(uint32_t) +
+  // Most open entries wait in a far bin; in a bucket they take 4 bytes.
+  return sizeof(SearchNode) + OpenList::kFarEntryBytes +
          (options_.mode == SearchMode::kPsi ? sizeof(double) : 0);
 }
 
@@ -284,9 +285,10 @@ PlanSearch::StepStatus PlanSearch::Step() {
     for (int a = m - 1; a >= 0; --a) {
       if (!((mask >> a) & 1)) continue;
       const StateId next = next_row[a];
-      const SearchNode child{bdm_.Extend(node.prefix, static_cast<Symbol>(a)),
-                             id, (next << 4) | static_cast<uint32_t>(a)};
-      const uint32_t child_id = nodes_.Add(child);
+      const uint32_t child_id = nodes_.Add(
+          SearchNode{node.prefix, id, (next << 4) | static_cast<uint32_t>(a)});
+      SearchNode& child = nodes_[child_id];
+      bdm_.ExtendInPlace(child.prefix, static_cast<Symbol>(a));
       double p;
       if (mode == SearchMode::kCopsPaper) {
         p = bdm_.Cost(child.prefix);

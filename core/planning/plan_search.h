@@ -16,8 +16,9 @@
 // kCheckInterval expansions and returns whether a sequence was found or the
 // search stopped, so a driver can stream results, enforce budgets and cancel.
 // Nodes live in a NodeArena addressed by uint32 index with parent indices (no
-// copied sequences): 40 bytes per node + 4 per open-list entry (+ 8 in kPsi
-// mode) + 24 per completed BDM block, shared by all descendants. The tie rule
+// copied sequences): 40 bytes per node + 13 per open-list entry waiting in a
+// far bin (4 in a bucket; + 8 in kPsi mode) + 24 per completed BDM block,
+// shared by all descendants. The tie rule
 // among equal priorities is OpenList's: the node generated last first, and
 // siblings in increasing action order (depth-first, lexicographic among
 // ties).

@@ -82,6 +82,23 @@ TEST(NormalizedIndexTest, ChildExtendsByOneLabel) {
   }
 }
 
+TEST(NormalizedIndexTest, DistinctCountsTheLabelsOfEachString) {
+  for (int m : {2, 3, 5}) {
+    auto index = NormalizedIndex::Create(m, 7);
+    ASSERT_TRUE(index.ok());
+    for (int n = 1; n <= 7; ++n) {
+      for (uint32_t i = 0; i < index->Size(n); ++i) {
+        Symbol s[NormalizedIndex::kMaxLength];
+        index->StringAt(n, i, s);
+        int distinct = 0;
+        for (int j = 0; j < n; ++j) distinct = std::max(distinct, s[j] + 1);
+        ASSERT_EQ(index->Distinct(n, i), distinct)
+            << "m=" << m << " n=" << n << " i=" << i;
+      }
+    }
+  }
+}
+
 TEST(NormalizedIndexTest, KnownSizes) {
   // Sums of Stirling numbers of the second kind.
   auto four = NormalizedIndex::Create(4, 12);

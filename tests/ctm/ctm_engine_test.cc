@@ -19,6 +19,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/ctm/reference_enumeration.h"
+#include "tests/support/sanitized.h"
 
 namespace kplan::ctm {
 namespace {
@@ -142,6 +143,7 @@ TEST(ExhaustiveTest, ReductionsMatchPlainEnumeration) {
   for (const Space& s : {Space{2, 2, 6}, Space{3, 2, 21}, Space{2, 3, 38}}) {
     SCOPED_TRACE(::testing::Message() << "(" << s.n << "," << s.m << ")");
     const ReferenceCounts ref = EnumerateAllMachines(s.n, s.m, s.steps);
+    if (s.m == 3 && ::kplan::testing::kThreadSanitized) continue;
     for (int mask = 0; mask < 8; ++mask) {
       // The fully plain variant of (2,3) is slow and adds nothing.
       if (s.m == 3 && mask != 7 && mask != 0b011 && mask != 0b101 &&
@@ -214,7 +216,7 @@ TEST(SimulatorTest, FilteredSampledRunEqualsPlainRun) {
   BuildOptions o;
   o.states = 4;
   o.symbols = 5;
-  o.samples = 400000;
+  o.samples = ::kplan::testing::kThreadSanitized ? 40000 : 400000;
   o.step_limit = 2000;
   o.max_length = 10;
   o.threads = 2;
@@ -235,6 +237,9 @@ TEST(SimulatorTest, FilteredSampledRunEqualsPlainRun) {
 
 // Sampler chunks with and without filters: same counts, fewer steps.
 TEST(SimulatorTest, FilteredChunksEqualPlainChunks) {
+  if (::kplan::testing::kThreadSanitized) {
+    GTEST_SKIP() << "single-threaded: nothing for ThreadSanitizer to check";
+  }
   for (auto [n, m, steps] :
        {std::tuple{3, 3, 300}, std::tuple{4, 4, 1000}, std::tuple{2, 5, 500}}) {
     SCOPED_TRACE(::testing::Message() << "(" << n << "," << m << ")");
@@ -393,6 +398,9 @@ uint64_t CountsHash(const OutputCounts& c) {
 // shipped tables: any change to the simulator, the filters or the order of
 // random draws that changes one count fails here.
 TEST(SampledTest, CountsArePinned) {
+  if (::kplan::testing::kThreadSanitized) {
+    GTEST_SKIP() << "single-threaded: nothing for ThreadSanitizer to check";
+  }
   struct Case {
     int n, m;
     uint64_t step_limit, seed;

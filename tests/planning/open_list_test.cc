@@ -64,6 +64,63 @@ TEST(OpenListTest, AgreesWithAnOrderedReferenceOnRandomOperations) {
   EXPECT_GT(open.bytes(), 0u);
 }
 
+// Priorities shaped like a search's (children a little above the node just
+// popped, sometimes below it, sometimes far above, so entries go to the
+// buckets, to later bins and past the bins' window), with many exact ties.
+TEST(OpenListTest, FarBinsKeepTheOrderOfOneExactQueue) {
+  std::mt19937_64 rng(23);
+  OpenList open;
+  std::map<double, std::vector<uint32_t>> reference;
+  size_t size = 0;
+  uint32_t next = 0;
+  double last = 0;
+  auto push = [&](double p) {
+    ASSERT_TRUE(open.Reserve(1));
+    open.Push(p, next);
+    reference[p].push_back(next++);
+    ++size;
+  };
+  for (int step = 0; step < 400000; ++step) {
+    const bool grow = (step / 40000) % 2 == 0;
+    if (size == 0 || rng() % 10 < (grow ? 6u : 4u)) {
+      double p;
+      switch (rng() % 8) {
+        case 0:  // below the last pop
+          p = last - static_cast<double>(rng() % 64) / 32;
+          break;
+        case 1:  // past the window of bins
+          p = last + 300 + static_cast<double>(rng() % 100000) / 8;
+          break;
+        case 2:  // a tie with the last pop
+          p = last;
+          break;
+        default:  // a little above, on a grid finer than a bin
+          p = last + static_cast<double>(rng() % 512) / 64;
+      }
+      push(p);
+    } else {
+      auto it = reference.begin();
+      ASSERT_EQ(open.top_priority(), it->first) << step;
+      ASSERT_EQ(open.top_node(), it->second.back()) << step;
+      last = it->first;
+      open.Pop();
+      it->second.pop_back();
+      if (it->second.empty()) reference.erase(it);
+      --size;
+    }
+    ASSERT_EQ(open.size(), size);
+  }
+  while (!reference.empty()) {
+    auto it = reference.begin();
+    ASSERT_EQ(open.top_priority(), it->first);
+    ASSERT_EQ(open.top_node(), it->second.back());
+    open.Pop();
+    it->second.pop_back();
+    if (it->second.empty()) reference.erase(it);
+  }
+  EXPECT_TRUE(open.empty());
+}
+
 TEST(OpenListTest, SegmentsOfADrainedListAreReused) {
   // 300,000 entries fill 21,429 segments of one block (32,768 segments of
   // 64 bytes); a second fill that did not reuse them would need a second.

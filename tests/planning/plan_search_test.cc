@@ -49,7 +49,8 @@ TEST(PlanSearchTest, StreamsResultsWithStatesRewardAndCounters) {
   const SearchStats stats = (*search)->stats();
   EXPECT_EQ(stats.results, 5);
   EXPECT_GT(stats.memory_bytes, 0);
-  EXPECT_EQ((*search)->bytes_per_node(), 44u);
+  // A 40-byte node and a far-bin entry (12.2 bytes, rounded up).
+  EXPECT_EQ((*search)->bytes_per_node(), 53u);
 }
 
 TEST(PlanSearchTest, ExhaustsSmallTrees) {

@@ -49,8 +49,12 @@ absl::StatusOr<std::unique_ptr<ServerProcess>> ServerProcess::Start(
           .string();
   int fds[2];
   if (pipe2(fds, O_CLOEXEC) != 0) return absl::InternalError("pipe failed");
+  // No prefaulted arena: tests start hundreds of servers and touching
+  // 256 MiB costs each ~0.5 s (more under the sanitizers). fault_test turns
+  // it back on (a later flag wins) to test it.
   std::vector<std::string> args = {binary, "--host=127.0.0.1", "--port=0",
-                                   "--metrics_port=0"};
+                                   "--metrics_port=0",
+                                   "--arena_prefault_bytes=0"};
   args.insert(args.end(), flags.begin(), flags.end());
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());

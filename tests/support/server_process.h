@@ -1,11 +1,11 @@
 // ServerProcess: a real kplan-server child process on a free loopback port,
 // for integration tests.
 //
-// Start() execs the binary with --host=127.0.0.1 --port=0 and the given
-// flags, then blocks until the server prints its "listening on" line (read
-// from a pipe: no polling, no sleeps). The destructor stops it with SIGTERM.
-// The server's log goes to a file whose contents Log() returns, for failure
-// messages.
+// Start() execs the binary with --host=127.0.0.1 --port=0 --metrics_port=0
+// --arena_prefault_bytes=0 and the given flags (which win), then blocks until
+// the server prints its "listening on" line (read from a pipe: no polling, no
+// sleeps). The destructor stops it with SIGTERM. The server's log goes to a
+// file whose contents Log() returns, for failure messages.
 #ifndef KPLAN_TESTS_SUPPORT_SERVER_PROCESS_H_
 #define KPLAN_TESTS_SUPPORT_SERVER_PROCESS_H_
 
