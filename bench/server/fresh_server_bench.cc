@@ -68,7 +68,7 @@ void BM_FreshServerCops(benchmark::State& state) {
   double warm_best = 1e9, first_sum = 0;
   int64_t nodes = 0;
   for (auto _ : state) {
-    auto server = testing::ServerProcess::Start(
+    auto server = testing::ServerProcess::StartAsDeployed(
         KPLAN_SERVER_BINARY,
         {table_flag, "--metrics_port=-1", "--log_level=warn"});
     if (!server.ok()) {

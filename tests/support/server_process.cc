@@ -41,6 +41,23 @@ bool HasSanitizerReport(absl::string_view log) {
 absl::StatusOr<std::unique_ptr<ServerProcess>> ServerProcess::Start(
     const std::string& binary, const std::vector<std::string>& flags,
     absl::Duration startup_timeout) {
+  // No prefaulted arena: tests start hundreds of servers and touching
+  // 256 MiB costs each ~0.5 s (more under the sanitizers). fault_test turns
+  // it back on (a later flag wins) to test it.
+  std::vector<std::string> all = {"--arena_prefault_bytes=0"};
+  all.insert(all.end(), flags.begin(), flags.end());
+  return Exec(binary, all, startup_timeout);
+}
+
+absl::StatusOr<std::unique_ptr<ServerProcess>> ServerProcess::StartAsDeployed(
+    const std::string& binary, const std::vector<std::string>& flags,
+    absl::Duration startup_timeout) {
+  return Exec(binary, flags, startup_timeout);
+}
+
+absl::StatusOr<std::unique_ptr<ServerProcess>> ServerProcess::Exec(
+    const std::string& binary, const std::vector<std::string>& flags,
+    absl::Duration startup_timeout) {
   static int counter = 0;
   auto server = std::unique_ptr<ServerProcess>(new ServerProcess());
   server->log_path_ =
@@ -49,12 +66,8 @@ absl::StatusOr<std::unique_ptr<ServerProcess>> ServerProcess::Start(
           .string();
   int fds[2];
   if (pipe2(fds, O_CLOEXEC) != 0) return absl::InternalError("pipe failed");
-  // No prefaulted arena: tests start hundreds of servers and touching
-  // 256 MiB costs each ~0.5 s (more under the sanitizers). fault_test turns
-  // it back on (a later flag wins) to test it.
   std::vector<std::string> args = {binary, "--host=127.0.0.1", "--port=0",
-                                   "--metrics_port=0",
-                                   "--arena_prefault_bytes=0"};
+                                   "--metrics_port=0"};
   args.insert(args.end(), flags.begin(), flags.end());
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());

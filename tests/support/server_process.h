@@ -25,6 +25,11 @@ class ServerProcess {
   static absl::StatusOr<std::unique_ptr<ServerProcess>> Start(
       const std::string& binary, const std::vector<std::string>& flags,
       absl::Duration startup_timeout = absl::Seconds(30));
+  // Start() without the test-only --arena_prefault_bytes=0: the server's
+  // own defaults, for benchmarks of what a deployed server does.
+  static absl::StatusOr<std::unique_ptr<ServerProcess>> StartAsDeployed(
+      const std::string& binary, const std::vector<std::string>& flags,
+      absl::Duration startup_timeout = absl::Seconds(30));
   ~ServerProcess();
 
   ServerProcess(const ServerProcess&) = delete;
@@ -46,6 +51,10 @@ class ServerProcess {
 
  private:
   ServerProcess() = default;
+  // Execs binary --host=127.0.0.1 --port=0 --metrics_port=0 then `flags`.
+  static absl::StatusOr<std::unique_ptr<ServerProcess>> Exec(
+      const std::string& binary, const std::vector<std::string>& flags,
+      absl::Duration startup_timeout);
 
   pid_t pid_ = -1;
   int stdout_fd_ = -1;
