@@ -38,6 +38,14 @@ class RecycledArray {
   bool HasRoom(size_t extra) const {
     return free_count_ >= extra || records_.HasRoom(extra - free_count_);
   }
+  // Bytes Reserve(extra) would add (whole blocks).
+  size_t GrowthBytes(size_t extra) const {
+    if (HasRoom(extra)) return 0;
+    const size_t missing =
+        extra - free_count_ - (records_.capacity() - records_.size());
+    const size_t per_block = ChunkedArray<T>::kPerChunk;
+    return (missing + per_block - 1) / per_block * ChunkedArray<T>::kChunkBytes;
+  }
   // Grows until `extra` more New() calls fit; false when out of memory.
   bool Reserve(size_t extra) {
     while (!HasRoom(extra)) {

@@ -76,21 +76,20 @@ class OpenList {
     return segments_.bytes() + far_blocks_.bytes() + per_priority_bytes();
   }
   // Bytes that Reserve(extra), `extra` Push() calls and one Pop() may add at
-  // most: a block of segments and one of far blocks, the per-priority
-  // containers doubling, and when the buckets are about to run empty, the
-  // next bin's move into them (a segment and a priority per entry at most).
+  // most: the blocks Reserve() adds, and the heap and index growing for a
+  // new priority per push and per priority of a bin moving in.
   size_t growth_bound(size_t extra) const {
-    const size_t moved = NextMoveSize();
-    return (segments_.HasRoom(extra + moved) ? 0 : ChunkPool::kChunkBytes) +
-           (far_blocks_.HasRoom(extra + moved) ? 0 : ChunkPool::kChunkBytes) +
-           per_priority_bytes() + (extra + moved) * kPriorityBytes +
-           moved * sizeof(Segment);
+    const MoveNeeds move = NextMoveNeeds();
+    return segments_.GrowthBytes(extra + move.segments) +
+           far_blocks_.GrowthBytes(extra + move.far_blocks) +
+           PriorityGrowthBytes(extra + move.priorities);
   }
   // Makes `extra` Push() calls and one Pop() allocation-free for the
   // segments and far blocks; false when out of memory.
   bool Reserve(size_t extra) {
-    extra += NextMoveSize();
-    return segments_.Reserve(extra) && far_blocks_.Reserve(extra);
+    const MoveNeeds move = NextMoveNeeds();
+    return segments_.Reserve(extra + move.segments) &&
+           far_blocks_.Reserve(extra + move.far_blocks);
   }
 
   void Push(double priority, uint32_t node) {
@@ -155,15 +154,20 @@ class OpenList {
     uint32_t tail = kNone;
     uint32_t tail_count = 0;  // entries in the tail block
     uint32_t size = 0;        // entries in the bin
+    // Runs of equal priorities in push order: >= its distinct priorities.
+    uint32_t runs = 0;
+  };
+  // What moving a bin into the buckets may take.
+  struct MoveNeeds {
+    size_t segments = 0;
+    size_t far_blocks = 0;
+    size_t priorities = 0;
   };
   // Bins [base_, base_ + kBins) have their own queues; later ones share
   // overflow_, which is redistributed when the window is used up.
   static constexpr int64_t kBins = 4096;
   // segment: on top of the stack (kNone: none); count: nodes used in it.
   using Bucket = PriorityIndex::Value;
-  // Per new priority: a heap slot and up to two index slots (half full).
-  static constexpr size_t kPriorityBytes =
-      sizeof(double) + 2 * PriorityIndex::kSlotBytes;
 
   // The least priority's bin holds the buckets; later bins are far.
   static int64_t BinOf(double priority) {
@@ -229,6 +233,10 @@ class OpenList {
   }
   void FarPush(int64_t bin, double priority, uint32_t node) {
     Bin& b = BinFor(bin);
+    if (b.size == 0 ||
+        far_blocks_[b.tail].priorities[b.tail_count - 1] != priority) {
+      ++b.runs;
+    }
     if (b.tail == kNone || b.tail_count == kFarNodes) {
       const uint32_t f = far_blocks_.New();
       far_blocks_[f].next = kNone;
@@ -278,13 +286,23 @@ class OpenList {
     }
     return kBins;
   }
-  // Entries the next Pop() may move (far blocks or segments it may take).
-  size_t NextMoveSize() const {
-    if (near_size_ > 1 || far_size_ == 0) return 0;
+  // What the next Pop() may take: nothing unless it empties the buckets.
+  // A bin of n entries in r runs needs at most r + n / 15 + 1 segments (one
+  // per priority, one per 15 entries of it) and r new priorities; from the
+  // overflow, its entries first go back into bins (at most a new block per
+  // bin and per 21 entries), then one of those bins moves.
+  MoveNeeds NextMoveNeeds() const {
+    if (near_size_ > 1 || far_size_ == 0) return {};
     const int64_t i = NextBinSlot();
-    // From the overflow: its entries go back into bins, then one bin of them
-    // into the buckets.
-    return i < kBins ? bins_[i].size : 2 * size_t{overflow_.size};
+    const Bin& b = i < kBins ? bins_[i] : overflow_;
+    MoveNeeds needs;
+    needs.segments = b.runs + b.size / kSegmentNodes + 1;
+    needs.priorities = b.runs;
+    if (i == kBins) {
+      needs.far_blocks =
+          b.size / kFarNodes + std::min<size_t>(b.size, kBins + 1);
+    }
+    return needs;
   }
   // REQUIRES: the buckets are empty and some bin is not.
   void MoveNextBin() {
@@ -310,6 +328,17 @@ class OpenList {
     Drain(bins_[i], [this](double p, uint32_t node) { NearPush(p, node); });
   }
 
+  // Bytes the heap and the index may add for q new priorities: a vector
+  // ends below twice what it holds, the index at most half full in powers of
+  // two, so below four slots per key.
+  size_t PriorityGrowthBytes(size_t q) const {
+    const size_t heap = 2 * (heap_.size() + q);
+    const size_t slots = 4 * (index_.size() + q + 1);
+    return (heap > heap_.capacity() ? heap - heap_.capacity() : 0) *
+               sizeof(double) +
+           (slots > index_.capacity() ? slots - index_.capacity() : 0) *
+               PriorityIndex::kSlotBytes;
+  }
   size_t per_priority_bytes() const {
     return heap_.capacity() * sizeof(double) +
            index_.capacity() * PriorityIndex::kSlotBytes;

@@ -1,5 +1,6 @@
 // RecycledArray: given-back records are reused (last given, first taken)
-// before the array grows, and Reserve() makes New() growth-free.
+// before the array grows; Reserve() makes New() growth-free and GrowthBytes()
+// says what it adds.
 #include "core/memory/recycled_array.h"
 
 #include <cstdint>
@@ -47,9 +48,13 @@ TEST(RecycledArrayTest, ReserveCountsGivenBackRecords) {
   EXPECT_TRUE(records.HasRoom(1));
   EXPECT_FALSE(records.HasRoom(2));
   const size_t bytes = records.bytes();
+  EXPECT_EQ(records.GrowthBytes(1), 0u);
+  EXPECT_EQ(records.GrowthBytes(2), ChunkPool::kChunkBytes);
+  EXPECT_EQ(records.GrowthBytes(2 + per_block), 2 * ChunkPool::kChunkBytes);
   ASSERT_TRUE(records.Reserve(2));
   EXPECT_EQ(records.bytes(), bytes + ChunkPool::kChunkBytes);
   EXPECT_TRUE(records.HasRoom(2));
+  EXPECT_EQ(records.GrowthBytes(2), 0u);
 }
 
 }  // namespace

@@ -121,6 +121,40 @@ TEST(OpenListTest, FarBinsKeepTheOrderOfOneExactQueue) {
   EXPECT_TRUE(open.empty());
 }
 
+// What a search charges before an expansion (growth_bound) covers what the
+// expansion then adds: Reserve, the pop (which may move a bin in, or
+// redistribute the overflow) and the children's pushes.
+TEST(OpenListTest, GrowthBoundCoversAnExpansion) {
+  std::mt19937_64 rng(31);
+  OpenList open;
+  uint32_t next = 0;
+  open.Push(0, next++);
+  for (int step = 0; step < 300000 && !open.empty(); ++step) {
+    // Now and then a node with 50,000 children of distinct priorities in
+    // one bin: moving that bin in needs chunks of new segments.
+    const bool batch = step % 20000 == 999;
+    const size_t children = batch ? 50000 : rng() % 5;
+    const size_t bound = open.growth_bound(children);
+    const size_t before = open.bytes();
+    ASSERT_TRUE(open.Reserve(children));
+    const double p = open.top_priority();
+    open.Pop();
+    for (size_t c = 0; c < children; ++c) {
+      if (batch) {
+        open.Push(p + 0.5 + static_cast<double>(c) * 1e-8, next++);
+        continue;
+      }
+      const uint64_t r = rng() % 16;
+      // Mostly near the parent, some ties, a few far beyond the bins.
+      const double child = r < 2   ? p
+                           : r < 3 ? p + 70 + static_cast<double>(rng() % 4096)
+                                   : p + static_cast<double>(rng() % 256) / 128;
+      open.Push(child, next++);
+    }
+    ASSERT_LE(open.bytes(), before + bound) << "step " << step;
+  }
+}
+
 TEST(OpenListTest, SegmentsOfADrainedListAreReused) {
   // 300,000 entries fill 21,429 segments of one block (32,768 segments of
   // 64 bytes); a second fill that did not reuse them would need a second.

@@ -197,7 +197,7 @@ std::string TlsTest::pki_error_;
 TEST_F(TlsTest, ClientTrustingTheCaGetsAnswers) {
   auto server = Start(pki_->TlsFlags());
   ASSERT_NE(server, nullptr);
-  for (const std::string target :
+  for (const std::string& target :
        {server->address(), absl::StrCat("localhost:", server->port())}) {
     SCOPED_TRACE(target);
     auto channel = TlsChannel(target, "ca.crt");
