@@ -29,15 +29,17 @@
 // small enough to stay in cache.
 //
 // Memory: a bucket's stack is a linked list of 64-byte segments (15 nodes
-// each) in a ChunkedArray, so a growing stack never copies and its pages
-// come from the search's ChunkPool; emptied segments are recycled. Entries
+// each) in a RecycledArray, so a growing stack never copies and its pages
+// come from the search's ChunkPool; emptied segments are reused. Entries
 // cost 4.3 bytes in full segments, a bucket at least one segment, and each
 // distinct priority 24 to 40 bytes in the index (at most half full) and the
 // heap, which grow geometrically; a far entry costs 12.2 bytes (21 in a
 // 256-byte block, four cache lines fetched ahead as a bin moves), and the
-// bins a fixed 64 KiB. Push is allocation-free for the segments
-// after Reserve(); without it Push grows them itself and, like a std::vector,
-// throws std::bad_alloc when out of memory. Not thread-safe.
+// bins a fixed 80 KiB. After Reserve(n), n pushes and the next Pop (which
+// may move a bin in) are allocation-free for segments and blocks, and add
+// at most growth_bound(n) bytes; without it they grow the arrays themselves
+// and, like a std::vector, throw std::bad_alloc when out of memory. Not
+// thread-safe.
 #ifndef KPLAN_CORE_PLANNING_OPEN_LIST_H_
 #define KPLAN_CORE_PLANNING_OPEN_LIST_H_
 
