@@ -171,6 +171,8 @@ class OpenList {
   // segment: on top of the stack (kNone: none); count: nodes used in it.
   using Bucket = PriorityIndex::Value;
 
+  // Above every BinOf().
+  static constexpr int64_t kNoBin = std::numeric_limits<int64_t>::max();
   // The least priority's bin holds the buckets; later bins are far.
   static int64_t BinOf(double priority) {
     // Monotone in the priority (rounding and truncation both are).
@@ -235,6 +237,7 @@ class OpenList {
   }
   void FarPush(int64_t bin, double priority, uint32_t node) {
     Bin& b = BinFor(bin);
+    if (&b == &overflow_) overflow_least_ = std::min(overflow_least_, bin);
     if (b.size == 0 ||
         far_blocks_[b.tail].priorities[b.tail_count - 1] != priority) {
       ++b.runs;
@@ -311,17 +314,9 @@ class OpenList {
     int64_t i = NextBinSlot();
     if (i == kBins) {
       // The window is used up: it restarts at the overflow's least bin.
-      int64_t least = BinOf(std::numeric_limits<double>::infinity());
-      uint32_t left = overflow_.size;
-      for (uint32_t b = overflow_.head; b != kNone; b = far_blocks_[b].next) {
-        const uint32_t n = std::min(left, kFarNodes);
-        for (uint32_t j = 0; j < n; ++j) {
-          least = std::min(least, BinOf(far_blocks_[b].priorities[j]));
-        }
-        left -= n;
-      }
-      base_ = least;
-      near_bin_ = least - 1;
+      base_ = overflow_least_;
+      near_bin_ = base_ - 1;
+      overflow_least_ = kNoBin;  // the entries pushed back set it again
       Drain(overflow_,
             [this](double p, uint32_t node) { FarPush(BinOf(p), p, node); });
       i = 0;
@@ -387,6 +382,7 @@ class OpenList {
   int64_t base_ = 0;      // bins_[i] is bin base_ + i
   std::vector<Bin> bins_ = std::vector<Bin>(kBins);
   Bin overflow_;  // bins from base_ + kBins on, in push order
+  int64_t overflow_least_ = kNoBin;  // the least bin in overflow_
   RecycledArray<Segment> segments_;
   RecycledArray<FarBlock> far_blocks_;
   // The least priority's bucket, held here rather than in index_.
