@@ -3,7 +3,8 @@
 // flags, the published alphabet-4 table when the shared data is there, else
 // kplan's own), times its first eval1(n) call with k = 30 from the client,
 // then three more calls on the same server. The benchmark's time is the
-// first call's; counters hold the warm calls' best and the ratio.
+// first calls' mean; counters hold the medians over servers of the first
+// call, of the best warm call and of their ratio, and the fastest of each.
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
@@ -60,12 +61,21 @@ double TimedCall(v1::Planner::Stub& stub, const v1::CopsRequest& request,
   return status.ok() ? took.count() : -1;
 }
 
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 == 1 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
+}
+
 // Arg 0: room size; arg 1: 1 for the certified (exact) order.
 void BM_FreshServerCops(benchmark::State& state) {
   const auto [table_flag, table] = Table();
   const auto request =
       Eval1Cops(static_cast<int>(state.range(0)), state.range(1) != 0, table);
-  double warm_best = 1e9, first_sum = 0;
+  // Per server: its first call, its best warm call and their ratio. The
+  // ratio is taken within one server, so that how fast one process happens
+  // to run (its pages, a noisy neighbour) does not count as cold cost.
+  std::vector<double> firsts, warms, ratios;
   int64_t nodes = 0;
   for (auto _ : state) {
     auto server = testing::ServerProcess::StartAsDeployed(
@@ -92,20 +102,24 @@ void BM_FreshServerCops(benchmark::State& state) {
       return;
     }
     state.SetIterationTime(first);
-    first_sum += first;
-    warm_best = std::min(warm_best, warm);
+    firsts.push_back(first);
+    warms.push_back(warm);
+    ratios.push_back(first / warm);
   }
-  const double first_mean = first_sum / state.iterations();
-  state.counters["first_ms"] = first_mean * 1e3;
-  state.counters["warm_ms"] = warm_best * 1e3;
-  state.counters["first/warm"] = first_mean / warm_best;
+  const double warm_best = *std::min_element(warms.begin(), warms.end());
+  state.counters["first_ms"] = Median(firsts) * 1e3;
+  state.counters["first_min_ms"] =
+      *std::min_element(firsts.begin(), firsts.end()) * 1e3;
+  state.counters["warm_ms"] = Median(warms) * 1e3;
+  state.counters["warm_min_ms"] = warm_best * 1e3;
+  state.counters["first/warm"] = Median(ratios);
   state.counters["nodes"] = static_cast<double>(nodes);
   state.counters["warm_ns/node"] = warm_best * 1e9 / nodes;
 }
 BENCHMARK(BM_FreshServerCops)
     ->Args({60, 0})
     ->Args({60, 1})
-    ->Iterations(3)
+    ->Iterations(5)
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond);
 

@@ -1,4 +1,4 @@
-// NodeArena: the search tree's nodes, addressed by uint32 index.
+// NodeArena: the search tree's expanded nodes, addressed by uint32 index.
 //
 // A node is 40 bytes (the incremental BDM state, the parent's index, and the
 // state and action packed in 32 bits); the tree is kept through parent

@@ -1,12 +1,14 @@
-// OpenList: the priority queue of a best-first search over arena nodes.
+// OpenList: the priority queue of a best-first search.
 //
-// Priorities are doubles compared exactly. BDM sums take comparatively few
-// distinct values, so nodes are kept in buckets of equal priority: a bucket
-// is a stack of 4-byte node indices, and a binary min-heap orders the
-// distinct priorities. Push and Pop are O(1) plus O(log #priorities) when a
-// priority first appears or its bucket empties.
+// An entry is a 64-bit value the search chooses (PlanSearch: the parent's
+// arena index and the child's state and action, so a child takes no arena
+// node until it is expanded). Priorities are doubles compared exactly. BDM
+// sums take comparatively few distinct values, so entries are kept in
+// buckets of equal priority: a bucket is a stack of entries, and a binary
+// min-heap orders the distinct priorities. Push and Pop are O(1) plus O(log
+// #priorities) when a priority first appears or its bucket empties.
 //
-// Tie rule (deterministic): among equal priorities the node pushed last is
+// Tie rule (deterministic): among equal priorities the entry pushed last is
 // popped first (depth-first among ties). Searches push the children of a node
 // in decreasing action order, so sibling ties come out in increasing action
 // order.
@@ -20,7 +22,7 @@
 //
 // Far entries: a push whose priority lies in a later bin (1/kBinsPerBit
 // wide) than the least priority's goes to that bin's FIFO list of
-// (priority, node) pairs instead: an append to one of a few thousand tails,
+// (priority, entry) pairs instead: an append to one of a few thousand tails,
 // no index lookup. When the buckets run empty, the next non-empty bin moves
 // into them in push order, so the order is that of one exact queue (bins are
 // monotone in the priority, and a bin's entries are all older than any later
@@ -28,14 +30,14 @@
 // they stay in their bins, and the index and heap hold one bin's priorities,
 // small enough to stay in cache.
 //
-// Memory: a bucket's stack is a linked list of 64-byte segments (15 nodes
-// each) in a RecycledArray, so a growing stack never copies and its pages
-// come from the search's ChunkPool; emptied segments are reused. Entries
-// cost 4.3 bytes in full segments, a bucket at least one segment, and each
-// distinct priority 24 to 40 bytes in the index (at most half full) and the
-// heap, which grow geometrically; a far entry costs 12.2 bytes (21 in a
+// Memory: a bucket's stack is a linked list of 128-byte segments (15
+// entries each) in a RecycledArray, so a growing stack never copies and its
+// pages come from the search's ChunkPool; emptied segments are reused.
+// Entries cost 8.5 bytes in full segments, a bucket at least one segment, and
+// each distinct priority 24 to 40 bytes in the index (at most half full) and
+// the heap, which grow geometrically; a far entry costs 17.1 bytes (15 in a
 // 256-byte block, four cache lines fetched ahead as a bin moves), and the
-// bins a fixed 80 KiB. After Reserve(n), n pushes and the next Pop (which
+// bins a fixed 128 KiB. After Reserve(n), n pushes and the next Pop (which
 // may move a bin in) are allocation-free for segments and blocks, and add
 // at most growth_bound(n) bytes; without it they grow the arrays themselves
 // and, like a std::vector, throw std::bad_alloc when out of memory. Not
@@ -68,8 +70,9 @@ class OpenList {
   // cache; 4096 bins cover 64 bits before the overflow is redistributed.
   // (On eval1(60), 1/64 measured best of 1/4, 1/16 and 1/64.)
   static constexpr double kBinsPerBit = 64;
-  // Bytes of an entry in a far bin, rounded up (21 to a 256-byte block).
-  static constexpr size_t kFarEntryBytes = 13;
+  using Entry = uint64_t;
+  // Bytes of an entry in a far bin, rounded up (15 to a 256-byte block).
+  static constexpr size_t kFarEntryBytes = 18;
 
   bool empty() const { return size_ == 0; }
   size_t size() const { return size_; }
@@ -94,19 +97,19 @@ class OpenList {
            far_blocks_.Reserve(extra + move.far_blocks);
   }
 
-  void Push(double priority, uint32_t node) {
+  void Push(double priority, Entry entry) {
     priority = Canonical(priority);
     const int64_t bin = BinOf(priority);
     ++size_;
     if (bin > near_bin_) {
       if (near_size_ > 0) {
-        FarPush(bin, priority, node);
+        FarPush(bin, priority, entry);
         return;
       }
       // Everything is empty: the bins start over at this one.
       near_bin_ = base_ = bin;
     }
-    NearPush(priority, node);
+    NearPush(priority, entry);
   }
 
   // Starts fetching what a Push(priority, ...) will touch.
@@ -118,11 +121,18 @@ class OpenList {
 
   // REQUIRES: !empty().
   double top_priority() const { return heap_top_; }
-  uint32_t top_node() const {
-    return segments_[top_.segment].nodes[top_.count - 1];
+  Entry top_entry() const {
+    return segments_[top_.segment].entries[top_.count - 1];
+  }
+  // Whether the top bucket's top segment holds `depth` entries below the top
+  // (popped after top_entry(), in order, unless a push comes first).
+  bool has_below_top(uint32_t depth) const { return top_.count > depth; }
+  // REQUIRES: has_below_top(depth).
+  Entry entry_below_top(uint32_t depth) const {
+    return segments_[top_.segment].entries[top_.count - 1 - depth];
   }
 
-  // Removes top_node(). REQUIRES: !empty().
+  // Removes top_entry(). REQUIRES: !empty().
   void Pop() {
     --size_;
     NearPop();
@@ -134,22 +144,24 @@ class OpenList {
   // No double has these bits after Key() (a NaN payload priorities never
   // carry).
   static constexpr uint64_t kNoKey = PriorityIndex::kEmptyKey;
-  static constexpr uint32_t kSegmentNodes = 15;
-  // A bucket's stack of nodes.
+  static constexpr uint32_t kSegmentEntries = 15;
+  // A bucket's stack of entries, two cache lines.
   struct Segment {
     uint32_t below;  // next segment down the stack (or the free list)
-    uint32_t nodes[kSegmentNodes];
+    uint32_t unused;
+    Entry entries[kSegmentEntries];
   };
-  static_assert(sizeof(Segment) == 64);
-  static constexpr uint32_t kFarNodes = 21;
-  // A bin's queue of (priority, node), four cache lines.
+  static_assert(sizeof(Segment) == 128);
+  static constexpr uint32_t kFarEntries = 15;
+  // A bin's queue of (priority, entry), four cache lines.
   struct FarBlock {
     uint32_t next;  // next block of the queue (or the free list)
-    uint32_t nodes[kFarNodes];
-    double priorities[kFarNodes];
+    uint32_t unused[3];
+    Entry entries[kFarEntries];
+    double priorities[kFarEntries];
   };
   static_assert(sizeof(FarBlock) == 256);
-  static_assert(kFarEntryBytes * kFarNodes >= sizeof(FarBlock));
+  static_assert(kFarEntryBytes * kFarEntries >= sizeof(FarBlock));
   // A bin: a queue of far blocks.
   struct Bin {
     uint32_t head = kNone;
@@ -158,7 +170,11 @@ class OpenList {
     uint32_t size = 0;        // entries in the bin
     // Runs of equal priorities in push order: >= its distinct priorities.
     uint32_t runs = 0;
+    // The last entry's priority, kept here so a push reads no block: tails
+    // are scattered over many bins and their lines are rarely cached.
+    double last = 0;
   };
+  static_assert(sizeof(Bin) == 32);
   // What moving a bin into the buckets may take.
   struct MoveNeeds {
     size_t segments = 0;
@@ -168,7 +184,7 @@ class OpenList {
   // Bins [base_, base_ + kBins) have their own queues; later ones share
   // overflow_, which is redistributed when the window is used up.
   static constexpr int64_t kBins = 4096;
-  // segment: on top of the stack (kNone: none); count: nodes used in it.
+  // segment: on top of the stack (kNone: none); count: entries used in it.
   using Bucket = PriorityIndex::Value;
 
   // Above every BinOf().
@@ -180,17 +196,17 @@ class OpenList {
     return x < 4e18 ? static_cast<int64_t>(x) : int64_t{4000000000000000000};
   }
 
-  void NearPush(double priority, uint32_t node) {
+  void NearPush(double priority, Entry entry) {
     const uint64_t key = Key(priority);
     if (near_size_++ == 0) {
       HeapPush(priority);
     } else if (key == top_key_) {
-      Append(top_, node);
+      Append(top_, entry);
       return;
     } else if (!(priority < heap_top_)) {
       auto [bucket, inserted] = index_.FindOrInsert(key, Bucket{kNone, 0});
       if (inserted) HeapPush(priority);
-      Append(*bucket, node);
+      Append(*bucket, entry);
       return;
     } else {
       // A new least priority (every indexed one is >= the top): the old top
@@ -201,7 +217,7 @@ class OpenList {
     top_key_ = key;
     heap_top_ = priority;
     top_ = Bucket{kNone, 0};
-    Append(top_, node);
+    Append(top_, entry);
   }
   void NearPop() {
     --near_size_;
@@ -210,7 +226,7 @@ class OpenList {
     top_.segment = segments_[s].below;
     segments_.Free(s);
     if (top_.segment != kNone) {
-      top_.count = kSegmentNodes;  // segments below the top are full
+      top_.count = kSegmentEntries;  // segments below the top are full
       return;
     }
     HeapPop();
@@ -222,27 +238,25 @@ class OpenList {
     top_key_ = Key(heap_top_);
     top_ = index_.Take(top_key_);
   }
-  void Append(Bucket& bucket, uint32_t node) {
-    if (bucket.segment == kNone || bucket.count == kSegmentNodes) {
+  void Append(Bucket& bucket, Entry entry) {
+    if (bucket.segment == kNone || bucket.count == kSegmentEntries) {
       const uint32_t s = segments_.New();
       segments_[s].below = bucket.segment;
       bucket.segment = s;
       bucket.count = 0;
     }
-    segments_[bucket.segment].nodes[bucket.count++] = node;
+    segments_[bucket.segment].entries[bucket.count++] = entry;
   }
 
   Bin& BinFor(int64_t bin) {
     return bin - base_ < kBins ? bins_[bin - base_] : overflow_;
   }
-  void FarPush(int64_t bin, double priority, uint32_t node) {
+  void FarPush(int64_t bin, double priority, Entry entry) {
     Bin& b = BinFor(bin);
     if (&b == &overflow_) overflow_least_ = std::min(overflow_least_, bin);
-    if (b.size == 0 ||
-        far_blocks_[b.tail].priorities[b.tail_count - 1] != priority) {
-      ++b.runs;
-    }
-    if (b.tail == kNone || b.tail_count == kFarNodes) {
+    if (b.size == 0 || b.last != priority) ++b.runs;
+    b.last = priority;
+    if (b.tail == kNone || b.tail_count == kFarEntries) {
       const uint32_t f = far_blocks_.New();
       far_blocks_[f].next = kNone;
       if (b.tail == kNone) {
@@ -254,12 +268,12 @@ class OpenList {
       b.tail_count = 0;
     }
     FarBlock& block = far_blocks_[b.tail];
-    block.nodes[b.tail_count] = node;
+    block.entries[b.tail_count] = entry;
     block.priorities[b.tail_count++] = priority;
     ++b.size;
     ++far_size_;
   }
-  // Calls f(priority, node) for the bin's entries in push order, giving its
+  // Calls f(priority, entry) for the bin's entries in push order, giving its
   // blocks back as it goes, and leaves the bin empty.
   template <typename F>
   void Drain(Bin& bin, F f) {
@@ -277,8 +291,8 @@ class OpenList {
           __builtin_prefetch(line + i);
         }
       }
-      const uint32_t n = std::min(left, kFarNodes);
-      for (uint32_t i = 0; i < n; ++i) f(block.priorities[i], block.nodes[i]);
+      const uint32_t n = std::min(left, kFarEntries);
+      for (uint32_t i = 0; i < n; ++i) f(block.priorities[i], block.entries[i]);
       left -= n;
       far_blocks_.Free(b);
       b = next;
@@ -295,17 +309,17 @@ class OpenList {
   // A bin of n entries in r runs needs at most r + n / 15 + 1 segments (one
   // per priority, one per 15 entries of it) and r new priorities; from the
   // overflow, its entries first go back into bins (at most a new block per
-  // bin and per 21 entries), then one of those bins moves.
+  // bin and per 15 entries), then one of those bins moves.
   MoveNeeds NextMoveNeeds() const {
     if (near_size_ > 1 || far_size_ == 0) return {};
     const int64_t i = NextBinSlot();
     const Bin& b = i < kBins ? bins_[i] : overflow_;
     MoveNeeds needs;
-    needs.segments = b.runs + b.size / kSegmentNodes + 1;
+    needs.segments = b.runs + b.size / kSegmentEntries + 1;
     needs.priorities = b.runs;
     if (i == kBins) {
       needs.far_blocks =
-          b.size / kFarNodes + std::min<size_t>(b.size, kBins + 1);
+          b.size / kFarEntries + std::min<size_t>(b.size, kBins + 1);
     }
     return needs;
   }
@@ -317,12 +331,11 @@ class OpenList {
       base_ = overflow_least_;
       near_bin_ = base_ - 1;
       overflow_least_ = kNoBin;  // the entries pushed back set it again
-      Drain(overflow_,
-            [this](double p, uint32_t node) { FarPush(BinOf(p), p, node); });
+      Drain(overflow_, [this](double p, Entry e) { FarPush(BinOf(p), p, e); });
       i = 0;
     }
     near_bin_ = base_ + i;
-    Drain(bins_[i], [this](double p, uint32_t node) { NearPush(p, node); });
+    Drain(bins_[i], [this](double p, Entry e) { NearPush(p, e); });
   }
 
   // Bytes the heap and the index may add for q new priorities: a vector

@@ -33,6 +33,23 @@ absl::Status CheckBudget(const SearchBudget& budget) {
 constexpr int kMaxSearchActions = 16;
 static_assert(kMaxAlphabet <= kMaxSearchActions);
 
+// Open entries popped within the next kPrefetchDepth + 1 expansions whose
+// parents are fetched ahead (most pops leave the top bucket in place, so
+// they are known).
+constexpr uint32_t kPrefetchDepth = 2;
+
+// An open entry: a child not yet in the arena, as its parent's index and
+// its own state and action (SearchNode's last two fields).
+OpenList::Entry ChildEntry(uint32_t parent, uint32_t state_action) {
+  return uint64_t{parent} << 32 | state_action;
+}
+uint32_t EntryParent(OpenList::Entry e) {
+  return static_cast<uint32_t>(e >> 32);
+}
+uint32_t EntryStateAction(OpenList::Entry e) {
+  return static_cast<uint32_t>(e);
+}
+
 // The number of actions in a mask of at most 16 bits, without the library
 // call std::popcount becomes on a baseline x86-64 target.
 size_t CountActions(uint64_t mask) {
@@ -152,16 +169,16 @@ PlanSearch::PlanSearch(std::shared_ptr<const Automaton> automaton,
       open_(chunk_pool_.get()),
       start_time_(absl::Now()) {
   nodes_.Grow();
-  const uint32_t root =
-      nodes_.Add(SearchNode{bdm_.Empty(), SearchNode::kNoParent, start_ << 4});
-  if (options_.mode == SearchMode::kPsi) nodes_.payload(root) = 0.0;
-  open_.Push(0.0, root);
+  open_.Push(0.0, ChildEntry(SearchNode::kNoParent, start_ << 4));
+  generated_ = 1;
 }
 
 size_t PlanSearch::bytes_per_node() const {
-  // Most open entries wait in a far bin; in a bucket they take 4 bytes.
-  return sizeof(SearchNode) + OpenList::kFarEntryBytes +
-         (options_.mode == SearchMode::kPsi ? sizeof(double) : 0);
+  // A node waits as an open entry (most of them in a far bin; 8.5 bytes in
+  // a bucket) or, once expanded, is an arena node: never both at once.
+  return std::max(sizeof(SearchNode) +
+                      (options_.mode == SearchMode::kPsi ? sizeof(double) : 0),
+                  OpenList::kFarEntryBytes);
 }
 
 size_t PlanSearch::MemoryBytes() const {
@@ -171,7 +188,7 @@ size_t PlanSearch::MemoryBytes() const {
 SearchStats PlanSearch::stats() const {
   SearchStats s;
   s.nodes_expanded = expanded_;
-  s.nodes_generated = static_cast<int64_t>(nodes_.size());
+  s.nodes_generated = generated_;
   s.results = results_;
   s.open = static_cast<int64_t>(open_.size());
   s.memory_bytes = static_cast<int64_t>(MemoryBytes());
@@ -196,9 +213,11 @@ bool PlanSearch::CheckLimits() {
 
 bool PlanSearch::Reserve(size_t extra) {
   const int64_t budget = options_.budget.max_memory_bytes;
-  // Each child adds one node and completes at most one block.
-  const bool grow_nodes = !nodes_.HasRoom(extra);
-  const bool grow_chain = !bdm_.HasRoom(extra);
+  // The expanded node joins the arena; it and each child complete at most
+  // one block (a child when its priority is computed, again when it is
+  // expanded), and each child is an open entry.
+  const bool grow_nodes = !nodes_.HasRoom(1);
+  const bool grow_chain = !bdm_.HasRoom(extra + 1);
   if (budget > 0) {
     // Charge what this expansion may add in advance so the budget holds.
     const size_t projected =
@@ -208,7 +227,15 @@ bool PlanSearch::Reserve(size_t extra) {
     if (static_cast<int64_t>(projected) > budget) return false;
   }
   return (!grow_nodes || nodes_.Grow()) &&
-         (!grow_chain || bdm_.ReserveBlocks(extra)) && open_.Reserve(extra);
+         (!grow_chain || bdm_.ReserveBlocks(extra + 1)) && open_.Reserve(extra);
+}
+
+double PlanSearch::ChildRegret(uint32_t parent, StateId s, int t, int a,
+                               StateId next) {
+  const double lost =
+      std::max(0.0, dp_->Value(t, s) - automaton_->Reward(t, s, a) -
+                        dp_->Value(t + 1, next));
+  return nodes_.payload(parent) + lost;
 }
 
 void PlanSearch::Emit(uint32_t id) {
@@ -245,12 +272,52 @@ PlanSearch::StepStatus PlanSearch::Step() {
       return StepStatus::kStopped;
     }
     const double priority = open_.top_priority();
-    const uint32_t id = open_.top_node();
-    const SearchNode node = nodes_[id];
-    const uint32_t t = node.prefix.length;
-    if (t == steps_) {
-      open_.Pop();
-      ++expanded_;
+    const OpenList::Entry entry = open_.top_entry();
+    const uint32_t parent = EntryParent(entry);
+    const uint32_t state_action = EntryStateAction(entry);
+    const bool root = parent == SearchNode::kNoParent;
+    // The parent's node was fetched ahead (below); the child is made from it
+    // only now, so children never expanded take no arena node.
+    const SearchNode* from = root ? nullptr : &nodes_[parent];
+    const uint32_t t = root ? 0 : from->prefix.length + 1;
+    const StateId s = state_action >> 4;
+    const int ti = static_cast<int>(t);
+    const bool terminal = t == steps_;
+    const uint64_t mask = terminal                   ? 0
+                          : mode == SearchMode::kPsi ? all_actions_
+                                                     : dp_->OptimalMask(ti, s);
+    if (!Reserve(CountActions(mask))) {
+      Stop(StopReason::kMemoryLimit);
+      return StepStatus::kStopped;
+    }
+    open_.Pop();
+    // Most pops leave the top bucket in place (94 % on eval1(60)), so the
+    // next entries are known now: their parents are fetched while this one
+    // is expanded. A 40-byte node straddles two cache lines in half the
+    // slots, so both are fetched.
+    for (uint32_t depth = 0;
+         depth <= kPrefetchDepth && open_.has_below_top(depth); ++depth) {
+      const uint32_t ahead = EntryParent(open_.entry_below_top(depth));
+      if (ahead == SearchNode::kNoParent) break;
+      const char* line = reinterpret_cast<const char*>(&nodes_[ahead]);
+      __builtin_prefetch(line);
+      __builtin_prefetch(line + sizeof(SearchNode) - 1);
+    }
+    ++expanded_;
+    const uint32_t id = nodes_.Add(
+        SearchNode{root ? bdm_.Empty() : from->prefix, parent, state_action});
+    SearchNode& node = nodes_[id];
+    if (!root) {
+      const int a = static_cast<int>(state_action & 0xF);
+      bdm_.ExtendInPlace(node.prefix, static_cast<Symbol>(a));
+      if (mode == SearchMode::kPsi) {
+        // The same sum, in the same order, as the priority it was pushed with.
+        nodes_.payload(id) = ChildRegret(parent, from->state(), ti - 1, a, s);
+      }
+    } else if (mode == SearchMode::kPsi) {
+      nodes_.payload(id) = 0.0;
+    }
+    if (terminal) {
       Emit(id);
       if (options_.budget.max_results > 0 &&
           results_ >= options_.budget.max_results) {
@@ -258,59 +325,39 @@ PlanSearch::StepStatus PlanSearch::Step() {
       }
       return StepStatus::kSolution;
     }
-    const StateId s = node.state();
-    const int ti = static_cast<int>(t);
-    const uint64_t mask =
-        mode == SearchMode::kPsi ? all_actions_ : dp_->OptimalMask(ti, s);
-    if (!Reserve(CountActions(mask))) {
-      Stop(StopReason::kMemoryLimit);
-      return StepStatus::kStopped;
-    }
-    open_.Pop();
-    // Most pops leave the top bucket as it is (94 % on eval1(60)), so the
-    // next two nodes are known now. Fetching the one after next, and what
-    // expanding the next one reads (it was fetched one expansion ago), while
-    // this one is expanded hides cache misses that would stall the search.
-    if (!open_.empty()) __builtin_prefetch(&nodes_[open_.top_node()]);
-    ++expanded_;
     const bool child_terminal = t + 1 == steps_;
     const StateId* next_row = automaton_->NextRow(ti) + size_t{s} * m;
-    // Children are made first and pushed after, so that the open list's
+    // Children are scored first and pushed after, so that the open list's
     // lookups for all of them are in flight at once.
     double child_priority[kMaxSearchActions];
-    uint32_t child_ids[kMaxSearchActions];
+    OpenList::Entry child_entries[kMaxSearchActions];
     int children = 0;
     // Decreasing action order: with last-in-first-out ties, siblings of
     // equal priority come out in increasing action order.
     for (int a = m - 1; a >= 0; --a) {
       if (!((mask >> a) & 1)) continue;
       const StateId next = next_row[a];
-      const uint32_t child_id = nodes_.Add(
-          SearchNode{node.prefix, id, (next << 4) | static_cast<uint32_t>(a)});
-      SearchNode& child = nodes_[child_id];
-      bdm_.ExtendInPlace(child.prefix, static_cast<Symbol>(a));
+      BdmPrefix child = node.prefix;
+      bdm_.ExtendInPlace(child, static_cast<Symbol>(a));
       double p;
       if (mode == SearchMode::kCopsPaper) {
-        p = bdm_.Cost(child.prefix);
+        p = bdm_.Cost(child);
       } else {
-        double bound = child_terminal ? bdm_.Cost(child.prefix)
-                                      : bound_->Bound(bdm_, child.prefix);
+        double bound =
+            child_terminal ? bdm_.Cost(child) : bound_->Bound(bdm_, child);
         if (mode == SearchMode::kPsi) {
-          const double lost =
-              std::max(0.0, dp_->Value(ti, s) - automaton_->Reward(ti, s, a) -
-                                dp_->Value(ti + 1, next));
-          const double regret = nodes_.payload(id) + lost;
-          nodes_.payload(child_id) = regret;
-          bound = regret + beta_ * bound;
+          bound = ChildRegret(id, s, ti, a, next) + beta_ * bound;
         }
         p = std::max(bound, priority);
       }
       open_.Prefetch(p);
       child_priority[children] = p;
-      child_ids[children++] = child_id;
+      child_entries[children++] =
+          ChildEntry(id, (next << 4) | static_cast<uint32_t>(a));
     }
+    generated_ += children;
     for (int c = 0; c < children; ++c) {
-      open_.Push(child_priority[c], child_ids[c]);
+      open_.Push(child_priority[c], child_entries[c]);
     }
   }
   return StepStatus::kInProgress;

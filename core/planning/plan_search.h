@@ -15,13 +15,17 @@
 // The search is a Fast-Downward-style engine: Step() advances by at most
 // kCheckInterval expansions and returns whether a sequence was found or the
 // search stopped, so a driver can stream results, enforce budgets and cancel.
-// Nodes live in a NodeArena addressed by uint32 index with parent indices (no
-// copied sequences): 40 bytes per node + 13 per open-list entry waiting in a
-// far bin (4 in a bucket; + 8 in kPsi mode) + 24 per completed BDM block,
-// shared by all descendants. The tie rule
-// among equal priorities is OpenList's: the node generated last first, and
-// siblings in increasing action order (depth-first, lexicographic among
-// ties).
+// A generated child is only an open-list entry (its parent's index, its
+// state and action: 17.1 bytes in a far bin, 8.5 in a bucket); its priority
+// is computed then from a copy of the parent's BDM prefix, and the node is
+// made again from the parent when it is popped. Only expanded nodes live in
+// the NodeArena (40 bytes each, + 8 in kPsi mode), addressed by uint32 index
+// with parent indices (no copied sequences); about half of the children a
+// search generates are never popped, so they never take a node. Completed
+// BDM blocks take 24 bytes each in the shared chain (a popped child that
+// completes one adds it a second time). The tie rule among equal priorities
+// is OpenList's: the child generated last first, and siblings in increasing
+// action order (depth-first, lexicographic among ties).
 //
 // Memory budget: before every expansion the search charges the arena (plus a
 // new chunk if one is needed) and twice the open list and BDM chain (room for
@@ -112,7 +116,8 @@ class PlanSearch {
   SearchStats stats() const;
   const DpSolution& dp() const { return *dp_; }
   StateId start_state() const { return start_; }
-  // Bytes of one node in the arena and per open-list entry in this mode.
+  // Bytes a node takes at most in this mode: as an open-list entry in a far
+  // bin while it waits, or as an arena node once expanded (never both).
   size_t bytes_per_node() const;
 
  private:
@@ -125,6 +130,9 @@ class PlanSearch {
   bool Reserve(size_t extra);
   size_t MemoryBytes() const;
   void Emit(uint32_t node);
+  // kPsi: reward lost up to the child reached by action a from state s at
+  // stage t, whose parent is the arena node `parent`.
+  double ChildRegret(uint32_t parent, StateId s, int t, int a, StateId next);
 
   // Declared first: outlives the chain in bdm_ and nodes_, whose blocks it
   // takes back.
@@ -145,6 +153,7 @@ class PlanSearch {
 
   absl::Time start_time_;
   int64_t expanded_ = 0;
+  int64_t generated_ = 0;  // open entries ever pushed
   int64_t results_ = 0;
   StopReason stop_reason_ = StopReason::kNone;
   std::atomic<bool> cancelled_{false};

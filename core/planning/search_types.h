@@ -55,7 +55,7 @@ struct PlanResult {
 
 struct SearchStats {
   int64_t nodes_expanded = 0;   // nodes taken from the open list
-  int64_t nodes_generated = 0;  // nodes put into the arena
+  int64_t nodes_generated = 0;  // the root and every child pushed
   int64_t results = 0;
   int64_t open = 0;          // nodes still in the open list
   int64_t memory_bytes = 0;  // reserved by arena, open list, BDM chain

@@ -21,7 +21,7 @@ TEST(OpenListTest, EqualPrioritiesComeOutLastPushedFirst) {
   open.Push(0.0, 501);
   std::vector<uint32_t> order;
   while (!open.empty()) {
-    order.push_back(open.top_node());
+    order.push_back(open.top_entry());
     open.Pop();
   }
   ASSERT_EQ(order.size(), 102u);
@@ -37,10 +37,11 @@ TEST(OpenListTest, AgreesWithAnOrderedReferenceOnRandomOperations) {
   std::mt19937 rng(11);
   OpenList open;
   ASSERT_TRUE(open.Reserve(4));
-  // priority -> stack of nodes: the reference of the tie rule.
-  std::map<double, std::vector<uint32_t>> reference;
+  // priority -> stack of entries: the reference of the tie rule.
+  std::map<double, std::vector<OpenList::Entry>> reference;
   size_t size = 0;
-  uint32_t next = 0;
+  // Entries use all 64 bits.
+  OpenList::Entry next = uint64_t{0xFFFFFFFF} << 32;
   for (int step = 0; step < 200000; ++step) {
     // Phases that grow, then drain, so segments are emptied and reused.
     const bool grow = (step / 20000) % 2 == 0;
@@ -53,7 +54,7 @@ TEST(OpenListTest, AgreesWithAnOrderedReferenceOnRandomOperations) {
     } else {
       auto it = reference.begin();
       ASSERT_EQ(open.top_priority(), it->first) << step;
-      ASSERT_EQ(open.top_node(), it->second.back()) << step;
+      ASSERT_EQ(open.top_entry(), it->second.back()) << step;
       open.Pop();
       it->second.pop_back();
       if (it->second.empty()) reference.erase(it);
@@ -70,9 +71,9 @@ TEST(OpenListTest, AgreesWithAnOrderedReferenceOnRandomOperations) {
 TEST(OpenListTest, FarBinsKeepTheOrderOfOneExactQueue) {
   std::mt19937_64 rng(23);
   OpenList open;
-  std::map<double, std::vector<uint32_t>> reference;
+  std::map<double, std::vector<OpenList::Entry>> reference;
   size_t size = 0;
-  uint32_t next = 0;
+  OpenList::Entry next = uint64_t{0xABCD} << 40;
   double last = 0;
   auto push = [&](double p) {
     ASSERT_TRUE(open.Reserve(1));
@@ -101,7 +102,7 @@ TEST(OpenListTest, FarBinsKeepTheOrderOfOneExactQueue) {
     } else {
       auto it = reference.begin();
       ASSERT_EQ(open.top_priority(), it->first) << step;
-      ASSERT_EQ(open.top_node(), it->second.back()) << step;
+      ASSERT_EQ(open.top_entry(), it->second.back()) << step;
       last = it->first;
       open.Pop();
       it->second.pop_back();
@@ -113,7 +114,7 @@ TEST(OpenListTest, FarBinsKeepTheOrderOfOneExactQueue) {
   while (!reference.empty()) {
     auto it = reference.begin();
     ASSERT_EQ(open.top_priority(), it->first);
-    ASSERT_EQ(open.top_node(), it->second.back());
+    ASSERT_EQ(open.top_entry(), it->second.back());
     open.Pop();
     it->second.pop_back();
     if (it->second.empty()) reference.erase(it);
@@ -156,14 +157,22 @@ TEST(OpenListTest, GrowthBoundCoversAnExpansion) {
 }
 
 TEST(OpenListTest, SegmentsOfADrainedListAreReused) {
-  // 300,000 entries fill 21,429 segments of one block (32,768 segments of
-  // 64 bytes); a second fill that did not reuse them would need a second.
+  // The second fill puts all 300,000 entries in buckets (their bins are not
+  // later than the last one moved in): 20,000 segments of 128 bytes, more
+  // than one block. A third fill after draining that one must reuse its
+  // segments and blocks, not grow.
   OpenList open;
-  for (uint32_t n = 0; n < 300000; ++n) open.Push(n % 7, n);
-  const size_t bytes = open.bytes();
+  auto fill = [&open] {
+    for (uint64_t n = 0; n < 300000; ++n) open.Push(n % 7, n << 20);
+  };
+  fill();
   while (!open.empty()) open.Pop();
-  for (uint32_t n = 0; n < 300000; ++n) open.Push(n % 7, n);
-  EXPECT_LT(open.bytes(), bytes + ChunkPool::kChunkBytes);
+  fill();
+  const size_t bytes = open.bytes();
+  EXPECT_GT(bytes, 2 * ChunkPool::kChunkBytes);
+  while (!open.empty()) open.Pop();
+  fill();
+  EXPECT_EQ(open.bytes(), bytes);
 }
 
 // The index behind the open list: inserts, lookups and backward-shift

@@ -49,8 +49,9 @@ TEST(PlanSearchTest, StreamsResultsWithStatesRewardAndCounters) {
   const SearchStats stats = (*search)->stats();
   EXPECT_EQ(stats.results, 5);
   EXPECT_GT(stats.memory_bytes, 0);
-  // A 40-byte node and a far-bin entry (12.2 bytes, rounded up).
-  EXPECT_EQ((*search)->bytes_per_node(), 53u);
+  // A node waits as an open entry (17.1 bytes in a far bin, rounded up) and
+  // takes a 40-byte arena node only once expanded.
+  EXPECT_EQ((*search)->bytes_per_node(), 40u);
 }
 
 TEST(PlanSearchTest, ExhaustsSmallTrees) {
