@@ -65,43 +65,31 @@ void IncrementalBdm::CompleteBlock(BdmPrefix& p, uint64_t code,
   p.chain = static_cast<uint32_t>(chain_.size());
 }
 
-void IncrementalBdm::ExtendInPlace(BdmPrefix& p, Symbol symbol) {
+void IncrementalBdm::ExtendCorrelated(BdmPrefix& p, Symbol symbol) {
   ++p.length;
   const int l = config_.block;
-  if (config_.partition == Partition::kCorrelated) {
-    p.code = (p.code << 4) | symbol;
-    const int shift = config_.shift;
-    if (p.length >= static_cast<uint32_t>(l) &&
-        (p.length - static_cast<uint32_t>(l)) % static_cast<uint32_t>(shift) ==
-            0) {
-      Symbol window[NormalizedIndex::kMaxLength];
-      for (int i = 0; i < l; ++i) {
-        window[i] = static_cast<Symbol>((p.code >> (4 * (l - 1 - i))) & 0xF);
-      }
-      const uint64_t raw =
-          l == 16 ? p.code : p.code & ((uint64_t{1} << (4 * l)) - 1);
-      CompleteBlock(p, raw,
-                    table_->index().IndexOf(absl::MakeConstSpan(window, l)));
+  p.code = (p.code << 4) | symbol;
+  const int shift = config_.shift;
+  if (p.length >= static_cast<uint32_t>(l) &&
+      (p.length - static_cast<uint32_t>(l)) % static_cast<uint32_t>(shift) ==
+          0) {
+    Symbol window[NormalizedIndex::kMaxLength];
+    for (int i = 0; i < l; ++i) {
+      window[i] = static_cast<Symbol>((p.code >> (4 * (l - 1 - i))) & 0xF);
     }
-    return;
+    const uint64_t raw =
+        l == 16 ? p.code : p.code & ((uint64_t{1} << (4 * l)) - 1);
+    CompleteBlock(p, raw,
+                  table_->index().IndexOf(absl::MakeConstSpan(window, l)));
   }
-  const int shift_bits = 4 * symbol;
-  uint32_t label = static_cast<uint32_t>((p.code >> shift_bits) & 0xF);
-  if (label == 0xF) {
-    label = p.open_distinct++;
-    p.code = (p.code & ~(uint64_t{0xF} << shift_bits)) |
-             (uint64_t{label} << shift_bits);
-  }
-  p.index = p.open_length == 0 ? 0
-                               : table_->index().Child(p.open_length, p.index,
-                                                       static_cast<int>(label));
-  if (++p.open_length == l) {
-    CompleteBlock(p, p.code, p.index);
-    p.code = kNoLabels;
-    p.index = 0;
-    p.open_length = 0;
-    p.open_distinct = 0;
-  }
+}
+
+void IncrementalBdm::CloseBlock(BdmPrefix& p) {
+  CompleteBlock(p, p.code, p.index);
+  p.code = kNoLabels;
+  p.index = 0;
+  p.open_length = 0;
+  p.open_distinct = 0;
 }
 
 bool IncrementalBdm::OpenBlockMayRepeat(const BdmPrefix& p, uint32_t first,
@@ -120,14 +108,6 @@ bool IncrementalBdm::OpenBlockMayRepeat(const BdmPrefix& p, uint32_t first,
     }
   }
   return false;
-}
-
-double IncrementalBdm::Cost(const BdmPrefix& p) const {
-  if (config_.partition == Partition::kRecursive &&
-      p.open_length >= config_.min_length) {
-    return p.full_bits + table_->ValueAt(p.open_length, p.index);
-  }
-  return p.full_bits;
 }
 
 double IncrementalBdm::LowerBound(const BdmPrefix& p,

@@ -72,10 +72,36 @@ class IncrementalBdm {
   // Extend() over `prefix` itself: a search copies the parent's prefix to
   // where the child is stored and extends it there, so no temporary's
   // narrow stores are read back as one wide load (a store-forwarding stall).
-  void ExtendInPlace(BdmPrefix& prefix, Symbol symbol);
+  // Inline: it runs for every child a search scores.
+  void ExtendInPlace(BdmPrefix& prefix, Symbol symbol) {
+    if (config_.partition == Partition::kCorrelated) {
+      ExtendCorrelated(prefix, symbol);
+      return;
+    }
+    ++prefix.length;
+    const int shift_bits = 4 * symbol;
+    uint32_t label = static_cast<uint32_t>((prefix.code >> shift_bits) & 0xF);
+    if (label == 0xF) {
+      label = prefix.open_distinct++;
+      prefix.code = (prefix.code & ~(uint64_t{0xF} << shift_bits)) |
+                    (uint64_t{label} << shift_bits);
+    }
+    prefix.index = prefix.open_length == 0
+                       ? 0
+                       : table_->index().Child(prefix.open_length, prefix.index,
+                                               static_cast<int>(label));
+    if (++prefix.open_length == config_.block) CloseBlock(prefix);
+  }
 
   // BDM of the prefix itself (0 for a prefix with no block yet).
-  double Cost(const BdmPrefix& prefix) const;
+  double Cost(const BdmPrefix& prefix) const {
+    if (config_.partition == Partition::kRecursive &&
+        prefix.open_length >= config_.min_length) {
+      return prefix.full_bits +
+             table_->ValueAt(prefix.open_length, prefix.index);
+    }
+    return prefix.full_bits;
+  }
   // <= BDM of every extension of the prefix, including itself.
   double LowerBound(const BdmPrefix& prefix) const { return prefix.full_bits; }
   // <= BDM of every extension to exactly `final_length` symbols: adds the
@@ -121,6 +147,11 @@ class IncrementalBdm {
                  ChunkPool* pool);
   // Adds the completed block (code, index) to the chain of `prefix`.
   void CompleteBlock(BdmPrefix& prefix, uint64_t code, uint32_t index);
+  // The open block is complete (kIgnore, kRecursive): adds it and opens an
+  // empty one.
+  void CloseBlock(BdmPrefix& prefix);
+  // ExtendInPlace for kCorrelated.
+  void ExtendCorrelated(BdmPrefix& prefix, Symbol symbol);
 
   std::shared_ptr<const CtmTable> table_;
   BdmConfig config_;

@@ -93,6 +93,13 @@ class ChunkedArray {
     return Append(value);
   }
 
+  // PushBack() of an element with arbitrary contents (T is trivially
+  // copyable): nothing is written, so the caller's stores are the only ones.
+  size_t PushBackUninitialized() {
+    if (!HasRoom(1) && !Grow()) throw std::bad_alloc();
+    return size_++;
+  }
+
   // REQUIRES: i < capacity(). Elements past size() hold arbitrary bytes
   // until written.
   T& operator[](size_t i) {

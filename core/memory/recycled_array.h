@@ -56,9 +56,7 @@ class RecycledArray {
 
   // Index of a record with arbitrary contents.
   uint32_t New() {
-    if (free_ == kNone) {
-      return static_cast<uint32_t>(records_.PushBack(T{}));
-    }
+    if (free_ == kNone) return Fresh();
     const uint32_t r = free_;
     free_ = Link(r);
     --free_count_;
@@ -76,6 +74,10 @@ class RecycledArray {
   const T& operator[](uint32_t r) const { return records_[r]; }
 
  private:
+  // Out of line: the rare growth path stays out of New()'s callers.
+  [[gnu::noinline]] uint32_t Fresh() {
+    return static_cast<uint32_t>(records_.PushBackUninitialized());
+  }
   uint32_t Link(uint32_t r) const {
     uint32_t link;
     std::memcpy(&link, &records_[r], sizeof(link));
