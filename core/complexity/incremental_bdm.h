@@ -70,9 +70,10 @@ class IncrementalBdm {
     return p;
   }
   // Extend() over `prefix` itself: a search copies the parent's prefix to
-  // where the child is stored and extends it there, so no temporary's
-  // narrow stores are read back as one wide load (a store-forwarding stall).
-  // Inline: it runs for every child a search scores.
+  // where the node it expands is stored (or to a child's local copy) and
+  // extends it there, so no returned temporary's narrow stores are read
+  // back as one wide load (a store-forwarding stall). Inline: it runs for
+  // every child a search scores and every node it expands.
   void ExtendInPlace(BdmPrefix& prefix, Symbol symbol) {
     if (config_.partition == Partition::kCorrelated) {
       ExtendCorrelated(prefix, symbol);
