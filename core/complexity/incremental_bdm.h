@@ -94,6 +94,34 @@ class IncrementalBdm {
     if (++prefix.open_length == config_.block) CloseBlock(prefix);
   }
 
+  // Cost(Extend(prefix, symbol)), the same double. While the open block
+  // stays open it reads the prefix's fields one by one and makes no child,
+  // so a search scoring children right after writing the parent's prefix
+  // never reads those narrow stores back as one wide copy (a
+  // store-forwarding stall) and stores nothing; a symbol that completes a
+  // block extends a copy (adding the block to the chain, as Extend() does).
+  double ExtensionCost(const BdmPrefix& prefix, Symbol symbol) {
+    const uint32_t open = prefix.open_length;
+    if (config_.partition == Partition::kCorrelated ||
+        open + 1 == static_cast<uint32_t>(config_.block)) {
+      BdmPrefix child = prefix;
+      ExtendInPlace(child, symbol);
+      return Cost(child);
+    }
+    if (config_.partition != Partition::kRecursive ||
+        open + 1 < static_cast<uint32_t>(config_.min_length)) {
+      return prefix.full_bits;
+    }
+    uint32_t label = static_cast<uint32_t>((prefix.code >> (4 * symbol)) & 0xF);
+    if (label == 0xF) label = prefix.open_distinct;
+    const uint32_t index =
+        open == 0 ? 0
+                  : table_->index().Child(static_cast<int>(open), prefix.index,
+                                          static_cast<int>(label));
+    return prefix.full_bits +
+           table_->ValueAt(static_cast<int>(open + 1), index);
+  }
+
   // BDM of the prefix itself (0 for a prefix with no block yet).
   double Cost(const BdmPrefix& prefix) const {
     if (config_.partition == Partition::kRecursive &&

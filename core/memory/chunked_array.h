@@ -85,6 +85,10 @@ class ChunkedArray {
     return i;
   }
 
+  // Append() of an element the caller then writes through operator[].
+  // REQUIRES: HasRoom(1).
+  size_t AppendUninitialized() { return size_++; }
+
   // Append() that grows first when full and, like std::vector::push_back,
   // throws std::bad_alloc when out of memory: for callers that did not
   // reserve ahead.

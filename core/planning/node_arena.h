@@ -65,9 +65,11 @@ class NodeArena {
     return !with_payload_ || payload_.Reserve(capacity());
   }
 
+  // Adds a node the caller then writes in place (a node copied in whole
+  // from the stack would read narrow stores back as wide loads).
   // REQUIRES: HasRoom(1).
-  uint32_t Add(const SearchNode& node) {
-    return static_cast<uint32_t>(nodes_.Append(node));
+  uint32_t AddUninitialized() {
+    return static_cast<uint32_t>(nodes_.AppendUninitialized());
   }
   SearchNode& operator[](uint32_t id) { return nodes_[id]; }
   const SearchNode& operator[](uint32_t id) const { return nodes_[id]; }

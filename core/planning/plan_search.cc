@@ -304,9 +304,11 @@ PlanSearch::StepStatus PlanSearch::Step() {
       __builtin_prefetch(line + sizeof(SearchNode) - 1);
     }
     ++expanded_;
-    const uint32_t id = nodes_.Add(
-        SearchNode{root ? bdm_.Empty() : from->prefix, parent, state_action});
+    const uint32_t id = nodes_.AddUninitialized();
     SearchNode& node = nodes_[id];
+    node.prefix = root ? bdm_.Empty() : from->prefix;
+    node.parent = parent;
+    node.state_action = state_action;
     if (!root) {
       const int a = static_cast<int>(state_action & 0xF);
       bdm_.ExtendInPlace(node.prefix, static_cast<Symbol>(a));
@@ -337,12 +339,12 @@ PlanSearch::StepStatus PlanSearch::Step() {
     for (int a = m - 1; a >= 0; --a) {
       if (!((mask >> a) & 1)) continue;
       const StateId next = next_row[a];
-      BdmPrefix child = node.prefix;
-      bdm_.ExtendInPlace(child, static_cast<Symbol>(a));
       double p;
       if (mode == SearchMode::kCopsPaper) {
-        p = bdm_.Cost(child);
+        p = bdm_.ExtensionCost(node.prefix, static_cast<Symbol>(a));
       } else {
+        BdmPrefix child = node.prefix;
+        bdm_.ExtendInPlace(child, static_cast<Symbol>(a));
         double bound =
             child_terminal ? bdm_.Cost(child) : bound_->Bound(bdm_, child);
         if (mode == SearchMode::kPsi) {
