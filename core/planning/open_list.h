@@ -153,12 +153,17 @@ class OpenList {
   };
   static_assert(sizeof(Segment) == 128);
   static constexpr uint32_t kFarEntries = 15;
+  // A far entry with its priority, side by side so that a push writes one
+  // cache line of its bin's tail block, not two.
+  struct FarSlot {
+    double priority;
+    Entry entry;
+  };
   // A bin's queue of (priority, entry), four cache lines.
   struct FarBlock {
     uint32_t next;  // next block of the queue (or the free list)
     uint32_t unused[3];
-    Entry entries[kFarEntries];
-    double priorities[kFarEntries];
+    FarSlot slots[kFarEntries];
   };
   static_assert(sizeof(FarBlock) == 256);
   static_assert(kFarEntryBytes * kFarEntries >= sizeof(FarBlock));
@@ -267,9 +272,7 @@ class OpenList {
       b.tail = f;
       b.tail_count = 0;
     }
-    FarBlock& block = far_blocks_[b.tail];
-    block.entries[b.tail_count] = entry;
-    block.priorities[b.tail_count++] = priority;
+    far_blocks_[b.tail].slots[b.tail_count++] = FarSlot{priority, entry};
     ++b.size;
     ++far_size_;
   }
@@ -292,7 +295,9 @@ class OpenList {
         }
       }
       const uint32_t n = std::min(left, kFarEntries);
-      for (uint32_t i = 0; i < n; ++i) f(block.priorities[i], block.entries[i]);
+      for (uint32_t i = 0; i < n; ++i) {
+        f(block.slots[i].priority, block.slots[i].entry);
+      }
       left -= n;
       far_blocks_.Free(b);
       b = next;
