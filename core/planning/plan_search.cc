@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstring>
 #include <utility>
 
 #include "absl/status/status.h"
@@ -306,7 +307,14 @@ PlanSearch::StepStatus PlanSearch::Step() {
     ++expanded_;
     const uint32_t id = nodes_.AddUninitialized();
     SearchNode& node = nodes_[id];
-    node.prefix = root ? bdm_.Empty() : from->prefix;
+    // Copied whole as two 16-byte halves: a copy of the 30 bytes that hold
+    // fields (what assigning a temporary compiles to) overlaps them, and
+    // ExtendInPlace's loads would then straddle two stores.
+    if (root) {
+      node.prefix = bdm_.Empty();
+    } else {
+      std::memcpy(&node.prefix, &from->prefix, sizeof(BdmPrefix));
+    }
     node.parent = parent;
     node.state_action = state_action;
     if (!root) {
