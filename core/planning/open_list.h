@@ -89,6 +89,15 @@ class OpenList {
            far_blocks_.GrowthBytes(extra + move.far_blocks) +
            PriorityGrowthBytes(extra + move.priorities);
   }
+  // Whether `extra` Push() calls and one Pop() leave every container as it
+  // is (nothing is allocated, bytes() stays the same).
+  bool HasRoom(size_t extra) const {
+    const MoveNeeds move = NextMoveNeeds();
+    const size_t q = extra + move.priorities;
+    return segments_.HasRoom(extra + move.segments) &&
+           far_blocks_.HasRoom(extra + move.far_blocks) &&
+           heap_.size() + q <= heap_.capacity() && index_.HasRoom(q);
+  }
   // Makes `extra` Push() calls and one Pop() allocation-free for the
   // segments and far blocks; false when out of memory.
   bool Reserve(size_t extra) {

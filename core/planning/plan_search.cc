@@ -219,6 +219,11 @@ bool PlanSearch::Reserve(size_t extra) {
   // expanded), and each child is an open entry.
   const bool grow_nodes = !nodes_.HasRoom(1);
   const bool grow_chain = !bdm_.HasRoom(extra + 1);
+  // Nothing will grow (most expansions): the memory stays what the last
+  // charge allowed, so there is nothing to charge or reserve.
+  if (charged_ && !grow_nodes && !grow_chain && open_.HasRoom(extra)) {
+    return true;
+  }
   if (budget > 0) {
     // Charge what this expansion may add in advance so the budget holds.
     const size_t projected =
@@ -227,8 +232,10 @@ bool PlanSearch::Reserve(size_t extra) {
         open_.growth_bound(extra);
     if (static_cast<int64_t>(projected) > budget) return false;
   }
-  return (!grow_nodes || nodes_.Grow()) &&
-         (!grow_chain || bdm_.ReserveBlocks(extra + 1)) && open_.Reserve(extra);
+  charged_ = (!grow_nodes || nodes_.Grow()) &&
+             (!grow_chain || bdm_.ReserveBlocks(extra + 1)) &&
+             open_.Reserve(extra);
+  return charged_;
 }
 
 double PlanSearch::ChildRegret(uint32_t parent, StateId s, int t, int a,

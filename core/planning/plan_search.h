@@ -27,10 +27,12 @@
 // is OpenList's: the child generated last first, and siblings in increasing
 // action order (depth-first, lexicographic among ties).
 //
-// Memory budget: before every expansion the search charges the arena (plus a
-// new chunk if one is needed) and twice the open list and BDM chain (room for
-// their geometric growth); it stops with kMemoryLimit rather than exceed
-// max_memory_bytes.
+// Memory budget: before every expansion that may need memory the search
+// charges the arena (plus a new chunk if one is needed) and twice the open
+// list and BDM chain (room for their geometric growth); it stops with
+// kMemoryLimit rather than exceed max_memory_bytes. An expansion for which
+// every container already has room (most of them) adds no bytes and is not
+// charged.
 //
 // Thread-safety: a PlanSearch is used by one thread at a time, except
 // Cancel(), which any thread may call at any time; the search stops within
@@ -156,6 +158,9 @@ class PlanSearch {
   int64_t generated_ = 0;  // open entries ever pushed
   int64_t results_ = 0;
   StopReason stop_reason_ = StopReason::kNone;
+  // Whether a Reserve() charged and reserved in full: from then on the
+  // memory is within the budget until something has to grow.
+  bool charged_ = false;
   std::atomic<bool> cancelled_{false};
 };
 
