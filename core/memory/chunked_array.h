@@ -113,6 +113,12 @@ class ChunkedArray {
     return static_cast<const T*>(chunks_[i / kPerChunk])[i % kPerChunk];
   }
 
+  // Block c: the elements c * kPerChunk up to (c + 1) * kPerChunk, for a
+  // caller that numbers its elements by block and slot. REQUIRES: c <
+  // capacity() / kPerChunk.
+  T* chunk(size_t c) { return static_cast<T*>(chunks_[c]); }
+  const T* chunk(size_t c) const { return static_cast<const T*>(chunks_[c]); }
+
   // Forgets every element and keeps the blocks.
   void Clear() { size_ = 0; }
 

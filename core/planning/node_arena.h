@@ -2,7 +2,10 @@
 //
 // A node is 40 bytes (the incremental BDM state, the parent's index, and the
 // state and action packed in 32 bits); the tree is kept through parent
-// indices, never through copied sequences. Optionally one double per node
+// indices, never through copied sequences. An index is a chunk number and a
+// slot in it (chunk << 16 | slot), so finding a node is a shift and a mask,
+// not a division by the 52,428 nodes a chunk holds: the parent's address is
+// on the critical path of every expansion. Optionally one double per node
 // rides along (the Psi solver's reward lost so far). Storage is a
 // ChunkedArray of 2 MiB chunks (52,428 nodes each; on Linux advised as
 // transparent huge pages, which cuts page faults), so growing never moves or
@@ -40,8 +43,13 @@ class NodeArena {
   static constexpr size_t kChunkBytes = ChunkPool::kChunkBytes;
   static constexpr uint32_t kNodesPerChunk =
       ChunkedArray<SearchNode>::kPerChunk;
-  // Largest number of nodes (indices stay below SearchNode::kNoParent).
-  static constexpr uint64_t kMaxNodes = uint64_t{0xFFFFFFFFu} - kNodesPerChunk;
+  static constexpr int kSlotBits = 16;
+  static constexpr uint32_t kSlotMask = (uint32_t{1} << kSlotBits) - 1;
+  static_assert(kNodesPerChunk <= kSlotMask);
+  // Largest number of nodes: 65,536 chunks (indices stay below
+  // SearchNode::kNoParent, whose slot no chunk has).
+  static constexpr uint64_t kMaxNodes = uint64_t{kNodesPerChunk}
+                                        << (32 - kSlotBits);
 
   // pool: where chunks come from and go back to (nullptr: own mappings);
   // must outlive the arena.
@@ -69,15 +77,28 @@ class NodeArena {
   // from the stack would read narrow stores back as wide loads).
   // REQUIRES: HasRoom(1).
   uint32_t AddUninitialized() {
-    return static_cast<uint32_t>(nodes_.AppendUninitialized());
+    nodes_.AppendUninitialized();
+    const uint32_t id = next_id_++;
+    if ((next_id_ & kSlotMask) == kNodesPerChunk) {
+      next_id_ = (id | kSlotMask) + 1;  // slot 0 of the next chunk
+    }
+    return id;
   }
-  SearchNode& operator[](uint32_t id) { return nodes_[id]; }
-  const SearchNode& operator[](uint32_t id) const { return nodes_[id]; }
-  // REQUIRES: constructed with_payload, id < capacity().
-  double& payload(uint32_t id) { return payload_[id]; }
+  SearchNode& operator[](uint32_t id) {
+    return nodes_.chunk(id >> kSlotBits)[id & kSlotMask];
+  }
+  const SearchNode& operator[](uint32_t id) const {
+    return nodes_.chunk(id >> kSlotBits)[id & kSlotMask];
+  }
+  // REQUIRES: constructed with_payload, id returned by AddUninitialized().
+  double& payload(uint32_t id) {
+    return payload_[size_t{id >> kSlotBits} * kNodesPerChunk +
+                    (id & kSlotMask)];
+  }
 
  private:
   const bool with_payload_;
+  uint32_t next_id_ = 0;  // the next node's index
   ChunkedArray<SearchNode> nodes_;
   ChunkedArray<double> payload_;  // indexed like nodes_, size() stays 0
 };
