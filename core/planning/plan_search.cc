@@ -212,18 +212,13 @@ bool PlanSearch::CheckLimits() {
   return true;
 }
 
-bool PlanSearch::Reserve(size_t extra) {
+bool PlanSearch::ChargeAndReserve(size_t extra) {
   const int64_t budget = options_.budget.max_memory_bytes;
   // The expanded node joins the arena; it and each child complete at most
   // one block (a child when its priority is computed, again when it is
   // expanded), and each child is an open entry.
   const bool grow_nodes = !nodes_.HasRoom(1);
   const bool grow_chain = !bdm_.HasRoom(extra + 1);
-  // Nothing will grow (most expansions): the memory stays what the last
-  // charge allowed, so there is nothing to charge or reserve.
-  if (charged_ && !grow_nodes && !grow_chain && open_.HasRoom(extra)) {
-    return true;
-  }
   if (budget > 0) {
     // Charge what this expansion may add in advance so the budget holds.
     const size_t projected =

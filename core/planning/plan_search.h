@@ -128,8 +128,17 @@ class PlanSearch {
 
   void Stop(StopReason reason) { stop_reason_ = reason; }
   bool CheckLimits();
-  // False if `extra` more nodes do not fit in the memory budget.
-  bool Reserve(size_t extra);
+  // False if `extra` more nodes do not fit in the memory budget. Inline for
+  // the common case, in which every container has room and nothing is
+  // charged.
+  bool Reserve(size_t extra) {
+    if (charged_ && nodes_.HasRoom(1) && bdm_.HasRoom(extra + 1) &&
+        open_.HasRoom(extra)) {
+      return true;
+    }
+    return ChargeAndReserve(extra);
+  }
+  bool ChargeAndReserve(size_t extra);
   size_t MemoryBytes() const;
   void Emit(uint32_t node);
   // kPsi: reward lost up to the child reached by action a from state s at
@@ -158,8 +167,8 @@ class PlanSearch {
   int64_t generated_ = 0;  // open entries ever pushed
   int64_t results_ = 0;
   StopReason stop_reason_ = StopReason::kNone;
-  // Whether a Reserve() charged and reserved in full: from then on the
-  // memory is within the budget until something has to grow.
+  // Whether a ChargeAndReserve() charged and reserved in full: from then on
+  // the memory is within the budget until something has to grow.
   bool charged_ = false;
   std::atomic<bool> cancelled_{false};
 };
