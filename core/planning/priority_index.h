@@ -34,7 +34,9 @@ class PriorityIndex {
   size_t size() const { return size_; }
   size_t capacity() const { return slots_.capacity(); }
   // Whether `keys` more insertions fit without growing.
-  bool HasRoom(size_t keys) const { return 2 * (size_ + keys) <= slots_.size(); }
+  bool HasRoom(size_t keys) const {
+    return 2 * (size_ + keys) <= slots_.size();
+  }
 
   // The value of `key`, inserted as `init` if absent; second: whether it was
   // inserted. The reference is valid until the next insertion or erasure.

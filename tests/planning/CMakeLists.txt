@@ -5,6 +5,7 @@ kplan_add_test(planning_test
     cops_vector_test.cc
     dynamic_programming_test.cc
     exact_search_test.cc
+    node_arena_test.cc
     open_list_test.cc
     plan_search_test.cc
     scap_test.cc

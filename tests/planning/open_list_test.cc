@@ -124,12 +124,15 @@ TEST(OpenListTest, FarBinsKeepTheOrderOfOneExactQueue) {
 
 // What a search charges before an expansion (growth_bound) covers what the
 // expansion then adds: Reserve, the pop (which may move a bin in, or
-// redistribute the overflow) and the children's pushes.
+// redistribute the overflow) and the children's pushes. When HasRoom() says
+// so beforehand, the expansion adds nothing at all (a search then charges
+// nothing).
 TEST(OpenListTest, GrowthBoundCoversAnExpansion) {
   std::mt19937_64 rng(31);
   OpenList open;
   uint32_t next = 0;
   open.Push(0, next++);
+  int with_room = 0, without_room = 0;
   for (int step = 0; step < 300000 && !open.empty(); ++step) {
     // Now and then a node with 50,000 children of distinct priorities in
     // one bin: moving that bin in needs chunks of new segments.
@@ -137,6 +140,8 @@ TEST(OpenListTest, GrowthBoundCoversAnExpansion) {
     const size_t children = batch ? 50000 : rng() % 5;
     const size_t bound = open.growth_bound(children);
     const size_t before = open.bytes();
+    const bool room = open.HasRoom(children);
+    ++(room ? with_room : without_room);
     ASSERT_TRUE(open.Reserve(children));
     const double p = open.top_priority();
     open.Pop();
@@ -153,7 +158,12 @@ TEST(OpenListTest, GrowthBoundCoversAnExpansion) {
       open.Push(child, next++);
     }
     ASSERT_LE(open.bytes(), before + bound) << "step " << step;
+    if (room) {
+      ASSERT_EQ(open.bytes(), before) << "step " << step;
+    }
   }
+  EXPECT_GT(with_room, 1000);
+  EXPECT_GT(without_room, 10);
 }
 
 TEST(OpenListTest, SegmentsOfADrainedListAreReused) {
