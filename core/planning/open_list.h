@@ -210,18 +210,21 @@ class OpenList {
     return x < 4e18 ? static_cast<int64_t>(x) : int64_t{4000000000000000000};
   }
 
-  void NearPush(double priority, Entry entry) {
+  void NearPush(double priority, Entry entry) { NearPushAt(priority, entry); }
+  // NearPush(), returning the bucket the entry went to (valid until the
+  // index next changes).
+  Bucket* NearPushAt(double priority, Entry entry) {
     const uint64_t key = Key(priority);
     if (near_size_++ == 0) {
       HeapPush(priority);
     } else if (key == top_key_) {
       Append(top_, entry);
-      return;
+      return &top_;
     } else if (!(priority < heap_top_)) {
       auto [bucket, inserted] = index_.FindOrInsert(key, Bucket{kNone, 0});
       if (inserted) HeapPush(priority);
       Append(*bucket, entry);
-      return;
+      return bucket;
     } else {
       // A new least priority (every indexed one is >= the top): the old top
       // goes back into the index.
@@ -232,6 +235,7 @@ class OpenList {
     heap_top_ = priority;
     top_ = Bucket{kNone, 0};
     Append(top_, entry);
+    return &top_;
   }
   void NearPop() {
     --near_size_;
@@ -349,7 +353,22 @@ class OpenList {
       i = 0;
     }
     near_bin_ = base_ + i;
-    Drain(bins_[i], [this](double p, Entry e) { NearPush(p, e); });
+    // A bin holds runs of equal priorities (11 entries on average on
+    // eval1(60)): the rest of a run goes to the bucket its first entry went
+    // to, without a lookup (only pushes of other priorities change the
+    // index).
+    uint64_t run_key = kNoKey;
+    Bucket* run = nullptr;
+    Drain(bins_[i], [&](double p, Entry e) {
+      const uint64_t key = Key(p);
+      if (key == run_key) {
+        ++near_size_;
+        Append(*run, e);
+        return;
+      }
+      run = NearPushAt(p, e);
+      run_key = key;
+    });
   }
 
   // Bytes the heap and the index may add for q new priorities: a vector
