@@ -22,6 +22,10 @@ spec:
         runAsNonRoot: true
         runAsUser: 10001
         runAsGroup: 10001
+        # The container runtime's default syscall filter (the Pod Security
+        # Standard "restricted" asks for it).
+        seccompProfile:
+          type: RuntimeDefault
       containers:
         - name: kplan
           image: kplan
