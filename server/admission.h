@@ -13,7 +13,9 @@
 
 #include <cstdint>
 #include <memory>
+#include <utility>
 
+#include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "core/budget/work_budget.h"
 #include "grpcpp/grpcpp.h"
@@ -29,23 +31,40 @@ class Admission {
   // ServerMemory; `work_memory_bytes` (<= memory_bytes): the part charged
   // through budget() (the rest is held by objects that count their own, a
   // PlanSearch, or already allocated, the automaton); `max_nodes`: its node
-  // budget (0: none). `slot`: whether it takes a search slot.
+  // budget (0: none). `slot`: whether it takes a search slot. `build`: what
+  // building the request's automaton reserved (ReserveBuild), part of
+  // memory_bytes: the admission keeps it and reserves only the rest.
   static absl::StatusOr<std::unique_ptr<Admission>> Admit(
       ServerState& state, grpc::ServerContext* context, int64_t memory_bytes,
-      int64_t work_memory_bytes, int64_t max_nodes, bool slot = true);
+      int64_t work_memory_bytes, int64_t max_nodes, bool slot = true,
+      std::unique_ptr<ServerMemory::Lease> build = nullptr);
 
   WorkBudget& budget() { return *budget_; }
-  int64_t memory_bytes() const { return memory_.bytes(); }
+  int64_t memory_bytes() const {
+    return memory_.bytes() + (build_ != nullptr ? build_->bytes() : 0);
+  }
 
  private:
-  Admission(ServerState& state, int64_t memory_bytes, bool slot)
+  Admission(ServerState& state, int64_t memory_bytes, bool slot,
+            std::unique_ptr<ServerMemory::Lease> build)
       : slot_(slot ? &state.slots : nullptr),
+        build_(std::move(build)),
         memory_(&state.memory, memory_bytes) {}
 
   SearchSlots::Lease slot_;
+  std::unique_ptr<ServerMemory::Lease> build_;
   ServerMemory::Lease memory_;
   std::unique_ptr<WorkBudget> budget_;
 };
+
+// Memory for building a request's automaton before it is admitted (see
+// BuildReservation in automaton_mapping.h), held by `lease` until the
+// caller hands it to Admit().
+// INVALID_ARGUMENT when it exceeds --max_memory_bytes (no budget could hold the
+// automaton); RESOURCE_EXHAUSTED when the server's memory is in use, before
+// anything is built.
+absl::Status ReserveBuild(ServerState& state, int64_t bytes,
+                          std::unique_ptr<ServerMemory::Lease>& lease);
 
 }  // namespace kplan::server
 

@@ -1,5 +1,7 @@
 #include "server/automaton_mapping.h"
 
+#include <algorithm>
+
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
@@ -9,6 +11,7 @@
 #include "google/protobuf/io/coded_stream.h"
 #include "google/protobuf/io/zero_copy_stream_impl_lite.h"
 #include "server/enum_check.h"
+#include "server/request_sizes.h"
 
 namespace kplan::server {
 namespace {
@@ -59,9 +62,19 @@ GridActions ToCore(v1::GridActionSet set) {
 Cell ToCore(const v1::Cell& c) { return Cell{c.x(), c.y()}; }
 
 absl::StatusOr<ResolvedAutomaton> ResolveInline(
-    const v1::InlineAutomaton& proto, const ServerLimits& limits) {
+    const v1::InlineAutomaton& proto, const ServerLimits& limits,
+    BuildReservation reserve) {
   if (absl::Status s = CheckSize(proto.num_states(), proto.action_names_size(),
                                  proto.next_size(), limits, "automaton.inline");
+      !s.ok()) {
+    return s;
+  }
+  // The message holds the tables already; the spec and the automaton copy
+  // them once each.
+  if (absl::Status s =
+          reserve(2 * AutomatonTableBytes(std::max(proto.num_states(), 0),
+                                          proto.action_names_size(),
+                                          proto.next_size()));
       !s.ok()) {
     return s;
   }
@@ -164,7 +177,8 @@ absl::Status SetShortestHorizon(GridSpec& spec, int* shortest_moves) {
 
 absl::StatusOr<GridSpec> ToGridSpec(const v1::GridWorld& proto,
                                     const ServerLimits& limits,
-                                    int* shortest_moves) {
+                                    int* shortest_moves,
+                                    BuildReservation reserve) {
   if (absl::Status s = CheckEnum(proto.preset(), "automaton.grid.preset");
       !s.ok()) {
     return s;
@@ -246,9 +260,22 @@ absl::StatusOr<GridSpec> ToGridSpec(const v1::GridWorld& proto,
   for (const v1::Cell& c : proto.obstacles()) {
     spec.obstacles.push_back(ToCore(c));
   }
-  if (absl::Status s = CheckSize(int64_t{spec.width} * spec.height,
-                                 GridActionCount(spec.actions), /*layers=*/1,
-                                 limits, "automaton.grid");
+  const int64_t cells = int64_t{spec.width} * spec.height;
+  if (absl::Status s = CheckSize(cells, GridActionCount(spec.actions),
+                                 /*layers=*/1, limits, "automaton.grid");
+      !s.ok()) {
+    return s;
+  }
+  // The room's tables, its blocked cells and (without a horizon) the
+  // search for its shortest path, all grow with the cells: reserved before
+  // any of them is built.
+  const bool search =
+      !proto.has_horizon() && proto.preset() == v1::GRID_PRESET_UNSPECIFIED;
+  if (absl::Status s =
+          reserve(std::max<int64_t>(cells, 0) *
+                  (GridActionCount(spec.actions) *
+                       static_cast<int64_t>(sizeof(StateId) + sizeof(double)) +
+                   1 + (search ? kGridPathBytesPerCell : 0)));
       !s.ok()) {
     return s;
   }
@@ -372,16 +399,17 @@ void AppendStateCells(const GridSpec& grid,
 }
 
 absl::StatusOr<ResolvedAutomaton> ResolveAutomaton(const v1::Automaton& proto,
-                                                   const ServerLimits& limits) {
+                                                   const ServerLimits& limits,
+                                                   BuildReservation reserve) {
   absl::StatusOr<ResolvedAutomaton> out;
   switch (proto.kind_case()) {
     case v1::Automaton::kInline:
-      out = ResolveInline(proto.inline_(), limits);
+      out = ResolveInline(proto.inline_(), limits, reserve);
       break;
     case v1::Automaton::kGrid: {
       int shortest_moves = -1;
       absl::StatusOr<GridSpec> spec =
-          ToGridSpec(proto.grid(), limits, &shortest_moves);
+          ToGridSpec(proto.grid(), limits, &shortest_moves, reserve);
       if (!spec.ok()) return spec.status();
       absl::StatusOr<Automaton> automaton = MakeGridWorld(*spec);
       if (!automaton.ok()) {

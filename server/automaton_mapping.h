@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "absl/functional/function_ref.h"
+#include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
 #include "core/automaton/automaton.h"
@@ -36,15 +38,26 @@ struct ResolvedAutomaton {
   std::string content_key;
 };
 
+// Called once, after the request's sizes are checked and before anything
+// that grows with them is built (the tables, and for a grid world without a
+// horizon the shortest-path search), with the bytes that building takes at
+// most. A status other than OK is returned as is and nothing is built: the
+// server reserves the memory (see ReserveBuild in admission.h).
+using BuildReservation = absl::FunctionRef<absl::Status(int64_t bytes)>;
+
 absl::StatusOr<ResolvedAutomaton> ResolveAutomaton(const v1::Automaton& proto,
-                                                   const ServerLimits& limits);
+                                                   const ServerLimits& limits,
+                                                   BuildReservation reserve);
 
 // The grid spec a GridWorld message describes (preset plus overrides, or a
 // map), checked against the server's size cap before it is built; without
 // a horizon and a preset, T = d - 1 (d is stored in *shortest_moves).
+// Calls `reserve` as ResolveAutomaton does, for the spec's search and the
+// grid world's tables.
 absl::StatusOr<GridSpec> ToGridSpec(const v1::GridWorld& proto,
                                     const ServerLimits& limits,
-                                    int* shortest_moves);
+                                    int* shortest_moves,
+                                    BuildReservation reserve);
 
 // The start state a request asks for: `state` (a state index, when set) or,
 // for grid worlds, `cell` (when set); neither: the automaton's start. The

@@ -65,6 +65,8 @@ bool KeepAllValues(SearchMode mode) { return mode == SearchMode::kPsi; }
 
 // Everything a Cops or Plan request fixes, checked before it is admitted.
 struct ValidSearch {
+  // What building the automaton took, handed to the search's admission.
+  std::unique_ptr<ServerMemory::Lease> build_memory;
   ResolvedAutomaton automaton;
   ResolvedEstimator estimator;
   SearchOptions options;
@@ -91,7 +93,9 @@ absl::StatusOr<ValidSearch> ValidateSearch(ServerState& state,
                                            const SearchFields& f) {
   ValidSearch out;
   absl::StatusOr<ResolvedAutomaton> automaton =
-      ResolveAutomaton(*f.automaton, state.limits);
+      ResolveAutomaton(*f.automaton, state.limits, [&](int64_t bytes) {
+        return ReserveBuild(state, bytes, out.build_memory);
+      });
   if (!automaton.ok()) return automaton.status();
   out.automaton = *std::move(automaton);
   const Automaton& m = *out.automaton.automaton;
@@ -209,7 +213,8 @@ grpc::Status RunSearch(ServerState& state, grpc::ServerContext* context,
       Admission::Admit(state, context, valid.memory_bytes,
                        DpSolution::BytesFor(m.num_states(), m.horizon(),
                                             m.num_actions(), keep_all_values),
-                       valid.options.budget.max_nodes);
+                       valid.options.budget.max_nodes, /*slot=*/true,
+                       std::move(valid.build_memory));
   if (!admission.ok()) return Refused(admission.status());
   // Before the search is built, so the gauge drops only once its memory is
   // freed (a reader of the gauge may then trust the process's RSS).
@@ -247,8 +252,10 @@ grpc::Status HandleSolveOptimal(ServerState& state,
                                 const v1::SolveOptimalRequest& request,
                                 v1::SolveOptimalResponse* response,
                                 RequestLog& log) {
-  absl::StatusOr<ResolvedAutomaton> automaton =
-      ResolveAutomaton(request.automaton(), state.limits);
+  std::unique_ptr<ServerMemory::Lease> build_memory;
+  absl::StatusOr<ResolvedAutomaton> automaton = ResolveAutomaton(
+      request.automaton(), state.limits,
+      [&](int64_t bytes) { return ReserveBuild(state, bytes, build_memory); });
   if (!automaton.ok()) return ToGrpc(automaton.status());
   absl::StatusOr<int64_t> start =
       StartState(*automaton, StartStateField(request), StartCellField(request));
@@ -283,9 +290,9 @@ grpc::Status HandleSolveOptimal(ServerState& state,
         "its horizon",
         AutomatonBytes(m) + dp_bytes, state.limits.max_memory_bytes)));
   }
-  absl::StatusOr<std::unique_ptr<Admission>> admission =
-      Admission::Admit(state, context, AutomatonBytes(m) + dp_bytes, dp_bytes,
-                       /*max_nodes=*/0, /*slot=*/false);
+  absl::StatusOr<std::unique_ptr<Admission>> admission = Admission::Admit(
+      state, context, AutomatonBytes(m) + dp_bytes, dp_bytes,
+      /*max_nodes=*/0, /*slot=*/false, std::move(build_memory));
   if (!admission.ok()) return Refused(admission.status());
   absl::StatusOr<std::shared_ptr<const DpSolution>> dp = CachedDp(
       state, *automaton, /*keep_all_values=*/false, (*admission)->budget());

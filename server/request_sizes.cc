@@ -13,8 +13,12 @@ constexpr int64_t kVarint32 = 5;
 }  // namespace
 
 int64_t AutomatonBytes(const Automaton& automaton) {
-  const int64_t layers = automaton.stationary() ? 1 : automaton.steps();
-  return layers * automaton.num_states() * automaton.num_actions() *
+  return AutomatonTableBytes(automaton.num_states(), automaton.num_actions(),
+                             automaton.stationary() ? 1 : automaton.steps());
+}
+
+int64_t AutomatonTableBytes(int64_t states, int64_t actions, int64_t layers) {
+  return layers * states * actions *
          static_cast<int64_t>(sizeof(StateId) + sizeof(double));
 }
 

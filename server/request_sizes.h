@@ -21,6 +21,10 @@ inline constexpr int64_t kCellBytes = 2 + 2 * (1 + 5);
 
 // Bytes the automaton's transition and reward tables hold.
 int64_t AutomatonBytes(const Automaton& automaton);
+// The same for |S| = states, |A| = actions and `layers` tables (1 if
+// stationary, T + 1 otherwise), before the automaton is built. REQUIRES:
+// the product is within --max_automaton_size (CheckSize).
+int64_t AutomatonTableBytes(int64_t states, int64_t actions, int64_t layers);
 
 // Bytes of the action names as a repeated string field.
 int64_t ActionNamesBytes(const Automaton& automaton);

@@ -59,6 +59,8 @@ absl::StatusOr<std::vector<double>> PerStage(
 
 // The request, checked.
 struct ValidScap {
+  // What building the automaton took, handed to the request's admission.
+  std::unique_ptr<ServerMemory::Lease> build_memory;
   ResolvedAutomaton automaton;
   ResolvedEstimator estimator;
   int stage_length = 0;
@@ -71,7 +73,7 @@ struct ValidScap {
   std::vector<double> betas;   // soft
 };
 
-absl::StatusOr<ValidScap> Validate(const ServerState& state,
+absl::StatusOr<ValidScap> Validate(ServerState& state,
                                    const v1::ScapRequest& request) {
   ValidScap out;
   if (request.constraint_case() == v1::ScapRequest::CONSTRAINT_NOT_SET) {
@@ -86,7 +88,9 @@ absl::StatusOr<ValidScap> Validate(const ServerState& state,
     }
   }
   absl::StatusOr<ResolvedAutomaton> automaton =
-      ResolveAutomaton(request.automaton(), state.limits);
+      ResolveAutomaton(request.automaton(), state.limits, [&](int64_t bytes) {
+        return ReserveBuild(state, bytes, out.build_memory);
+      });
   if (!automaton.ok()) return automaton.status();
   out.automaton = *std::move(automaton);
   const Automaton& m = *out.automaton.automaton;
@@ -215,10 +219,10 @@ grpc::Status HandleScap(ServerState& state, grpc::ServerContext* context,
   const Automaton& m = *valid->automaton.automaton;
   const int stages = static_cast<int>(valid->lengths.size());
   // The memory budget covers the automaton and all the work.
-  absl::StatusOr<std::unique_ptr<Admission>> admission =
-      Admission::Admit(state, context, valid->budget.max_memory_bytes,
-                       valid->budget.max_memory_bytes - AutomatonBytes(m),
-                       valid->budget.max_nodes);
+  absl::StatusOr<std::unique_ptr<Admission>> admission = Admission::Admit(
+      state, context, valid->budget.max_memory_bytes,
+      valid->budget.max_memory_bytes - AutomatonBytes(m),
+      valid->budget.max_nodes, /*slot=*/true, std::move(valid->build_memory));
   if (!admission.ok()) return ToGrpc(admission.status());
   ActiveSearch active(state.metrics);
   WorkBudget& budget = (*admission)->budget();

@@ -12,12 +12,16 @@
 #ifndef KPLAN_CORE_MAPS_GRID_PATHS_H_
 #define KPLAN_CORE_MAPS_GRID_PATHS_H_
 
+#include <cstdint>
 #include <vector>
 
 #include "absl/status/statusor.h"
 #include "core/automaton/grid_world.h"
 
 namespace kplan {
+
+// Bytes of memory a search of a room takes at most per cell (above).
+inline constexpr int64_t kGridPathBytesPerCell = 5;
 
 // d: the fewest moves from spec.start to any of spec.goals (0 if the start
 // is a goal); spec.horizon is ignored. INVALID_ARGUMENT for a spec

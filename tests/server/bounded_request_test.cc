@@ -4,7 +4,8 @@
 // responses are bounded before work starts; fixed properties of a request
 // are INVALID_ARGUMENT before any work and even while every slot is busy;
 // unknown enum values are refused; the memory caps fit the server's bound,
-// and a request whose budget does not fit is refused naming the flag.
+// a request whose budget does not fit is refused naming the flag, and so is
+// one whose automaton would not fit, before it is built.
 #include <signal.h>
 
 #include <chrono>
@@ -422,6 +423,69 @@ TEST(BoundedRequestTest, BudgetBeyondTheServerBoundIsRefused) {
   while (reader->Read(&event)) {
   }
   reader->Finish();
+}
+
+// Finding 10: a grid world named by a few bytes (EVAL1, size 2048) was
+// built, 205 MB of tables, before the request was admitted and refused, so
+// concurrent small requests could take the server past its bound. The build
+// is now reserved from the server's memory first: refused before anything
+// is built when no request could hold it, or while the memory is in use.
+grpc::Status SolveOptimal(testing::TestServer& server, int size) {
+  v1::SolveOptimalRequest request;
+  *request.mutable_automaton() = Room(size);
+  v1::SolveOptimalResponse response;
+  grpc::ClientContext context;
+  return server.stub().SolveOptimal(&context, request, &response);
+}
+
+TEST(BoundedRequestTest, RoomsAreReservedBeforeTheyAreBuilt) {
+  // 1 GiB of caches and pool + 300 MB for requests.
+  const int64_t bound = (int64_t{1} << 30) + 300'000'000;
+  testing::TestServer server({absl::StrCat("--max_server_memory_bytes=", bound),
+                              "--max_memory_bytes=200000000"});
+  ASSERT_TRUE(server.ok());
+  const int64_t peak_before = PeakRss(server);
+  // 2048^2 cells x 4 actions x 12 bytes, + 1 per cell: 205.5 MB.
+  grpc::Status too_big = SolveOptimal(server, 2048);
+  EXPECT_EQ(too_big.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(too_big.error_message(), HasSubstr("building this automaton"));
+  EXPECT_THAT(too_big.error_message(), HasSubstr("--max_memory_bytes"));
+  if (!testing::kSanitized) {
+    EXPECT_LT(PeakRss(server) - peak_before, 50'000'000);  // not built
+  }
+
+  // 1500^2 cells: 110 MB, which fits a request but not beside a running
+  // search holding 200 of the 300 MB.
+  grpc::ClientContext first;
+  v1::CopsRequest cops;
+  *cops.mutable_automaton() = Room(60);
+  *cops.mutable_estimator() = B4();
+  cops.set_mode(v1::COPS_MODE_PAPER);  // holds its budget: see above
+  cops.mutable_budget()->set_max_results(100000);
+  cops.mutable_budget()->set_max_memory_bytes(200'000'000);
+  cops.set_progress_interval_ms(10);
+  auto reader = server.stub().Cops(&first, cops);
+  v1::CopsResponse event;
+  ASSERT_TRUE(reader->Read(&event));  // admitted and running
+  grpc::Status busy = SolveOptimal(server, 1500);
+  EXPECT_EQ(busy.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_THAT(busy.error_message(), HasSubstr("building this automaton"));
+  EXPECT_THAT(busy.error_message(), HasSubstr("--max_server_memory_bytes"));
+  first.TryCancel();
+  while (reader->Read(&event)) {
+  }
+  reader->Finish();
+  // Once the cancelled search has let its memory go, the room is built: its
+  // dynamic programming over the default horizon is what no request can
+  // hold. (Refusals build nothing, so retrying until then is cheap.)
+  grpc::Status after = SolveOptimal(server, 1500);
+  const absl::Time cancelled = absl::Now();
+  while (after.error_code() == grpc::StatusCode::RESOURCE_EXHAUSTED &&
+         absl::Now() - cancelled < absl::Seconds(10)) {
+    after = SolveOptimal(server, 1500);
+  }
+  EXPECT_EQ(after.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(after.error_message(), HasSubstr("dynamic programming"));
 }
 
 }  // namespace
