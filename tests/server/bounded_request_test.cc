@@ -425,7 +425,7 @@ TEST(BoundedRequestTest, BudgetBeyondTheServerBoundIsRefused) {
   reader->Finish();
 }
 
-// Finding 10: a grid world named by a few bytes (EVAL1, size 2048) was
+// Finding 12: a grid world named by a few bytes (EVAL1, size 2048) was
 // built, 205 MB of tables, before the request was admitted and refused, so
 // concurrent small requests could take the server past its bound. The build
 // is now reserved from the server's memory first: refused before anything
