@@ -14,6 +14,7 @@
 #include <limits>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
@@ -385,20 +386,31 @@ TEST(BoundedRequestTest, DefaultCapsFitTheServerBound) {
       l.max_server_memory_bytes());
 }
 
-TEST(BoundedRequestTest, BudgetBeyondTheServerBoundIsRefused) {
-  // 1 GiB of caches and pool + 300 MB for requests.
+// 1 GiB of caches and pool + 300 MB for requests, 200 MB per request.
+std::vector<std::string> ThreeHundredMegabytesForRequests() {
   const int64_t bound = (int64_t{1} << 30) + 300'000'000;
-  testing::TestServer server({absl::StrCat("--max_server_memory_bytes=", bound),
-                              "--max_memory_bytes=200000000"});
-  ASSERT_TRUE(server.ok());
-  grpc::ClientContext first;
+  return {absl::StrCat("--max_server_memory_bytes=", bound),
+          "--max_memory_bytes=200000000"};
+}
+
+// A search that holds a 200 MB budget while it runs (paper mode: see
+// FixedPropertiesAreInvalidBeforeAnyWork).
+v1::CopsRequest SearchHolding200Megabytes() {
   v1::CopsRequest cops;
   *cops.mutable_automaton() = Room(60);
   *cops.mutable_estimator() = B4();
-  cops.set_mode(v1::COPS_MODE_PAPER);  // holds its budget: see above
+  cops.set_mode(v1::COPS_MODE_PAPER);
   cops.mutable_budget()->set_max_results(100000);
   cops.mutable_budget()->set_max_memory_bytes(200'000'000);
   cops.set_progress_interval_ms(10);
+  return cops;
+}
+
+TEST(BoundedRequestTest, BudgetBeyondTheServerBoundIsRefused) {
+  testing::TestServer server(ThreeHundredMegabytesForRequests());
+  ASSERT_TRUE(server.ok());
+  grpc::ClientContext first;
+  v1::CopsRequest cops = SearchHolding200Megabytes();
   auto reader = server.stub().Cops(&first, cops);
   v1::CopsResponse event;
   ASSERT_TRUE(reader->Read(&event));  // admitted and running
@@ -439,10 +451,7 @@ grpc::Status SolveOptimal(testing::TestServer& server, int size) {
 }
 
 TEST(BoundedRequestTest, RoomsAreReservedBeforeTheyAreBuilt) {
-  // 1 GiB of caches and pool + 300 MB for requests.
-  const int64_t bound = (int64_t{1} << 30) + 300'000'000;
-  testing::TestServer server({absl::StrCat("--max_server_memory_bytes=", bound),
-                              "--max_memory_bytes=200000000"});
+  testing::TestServer server(ThreeHundredMegabytesForRequests());
   ASSERT_TRUE(server.ok());
   const int64_t peak_before = PeakRss(server);
   // 2048^2 cells x 4 actions x 12 bytes, + 1 per cell: 205.5 MB.
@@ -457,13 +466,7 @@ TEST(BoundedRequestTest, RoomsAreReservedBeforeTheyAreBuilt) {
   // 1500^2 cells: 110 MB, which fits a request but not beside a running
   // search holding 200 of the 300 MB.
   grpc::ClientContext first;
-  v1::CopsRequest cops;
-  *cops.mutable_automaton() = Room(60);
-  *cops.mutable_estimator() = B4();
-  cops.set_mode(v1::COPS_MODE_PAPER);  // holds its budget: see above
-  cops.mutable_budget()->set_max_results(100000);
-  cops.mutable_budget()->set_max_memory_bytes(200'000'000);
-  cops.set_progress_interval_ms(10);
+  v1::CopsRequest cops = SearchHolding200Megabytes();
   auto reader = server.stub().Cops(&first, cops);
   v1::CopsResponse event;
   ASSERT_TRUE(reader->Read(&event));  // admitted and running
