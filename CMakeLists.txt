@@ -21,7 +21,7 @@ option(KPLAN_BUILD_TESTS "Build the test suite" ON)
 option(KPLAN_BUILD_BENCH "Build the benchmarks" ON)
 # The core modules to build (with their tests, benchmarks and tools); a
 # subset is handy while a module is being written.
-set(KPLAN_MODULES "complexity;ctm;automaton;maps;planning" CACHE STRING
+set(KPLAN_MODULES "complexity;ctm;automaton;maps;planning;requests" CACHE STRING
     "Core modules to build")
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)

@@ -1,9 +1,12 @@
-// Maps a kplan.v1.Automaton message to a core Automaton.
+// Maps a kplan.v1.Automaton message to a core Automaton, and the grid as
+// built back to messages.
 //
-// Checks the request against the server's size cap before building anything,
-// then lets core validate; every error is INVALID_ARGUMENT naming the field
-// under "automaton." (e.g. "automaton.grid.goals[0] must lie in the 10x10
-// room (1-based), got (11,3)").
+// A message mapper only: the rules (presets, goal positions, the default
+// horizon, the size cap, the build's reservation) are core's
+// (core/requests/grid_request.h, build_cost.h); enum values are checked here
+// (CheckEnum). Every error is INVALID_ARGUMENT naming the field under
+// "automaton." (e.g. "automaton.grid.goals[0] must lie in the 10x10 room
+// (1-based), got (11,3)").
 #ifndef KPLAN_SERVER_AUTOMATON_MAPPING_H_
 #define KPLAN_SERVER_AUTOMATON_MAPPING_H_
 
@@ -12,12 +15,11 @@
 #include <string>
 #include <vector>
 
-#include "absl/functional/function_ref.h"
-#include "absl/status/status.h"
 #include "absl/status/statusor.h"
-#include "absl/strings/string_view.h"
 #include "core/automaton/automaton.h"
 #include "core/automaton/grid_world.h"
+#include "core/requests/build_cost.h"
+#include "core/requests/grid_request.h"
 #include "kplan/v1/automaton.pb.h"
 #include "server/server_limits.h"
 
@@ -36,46 +38,26 @@ struct ResolvedAutomaton {
   // Identifies the automaton's content (deterministic serialization of the
   // request message), for caches.
   std::string content_key;
+
+  // The room, null unless a grid world (what core's start and path
+  // functions take).
+  const GridSpec* room() const { return grid.has_value() ? &*grid : nullptr; }
 };
 
-// Called once, after the request's sizes are checked and before anything
-// that grows with them is built (the tables, and for a grid world without a
-// horizon the shortest-path search), with the bytes that building takes at
-// most. A status other than OK is returned as is and nothing is built: the
-// server reserves the memory (see ReserveBuild in admission.h).
-using BuildReservation = absl::FunctionRef<absl::Status(int64_t bytes)>;
-
+// Checks the request against limits.max_automaton_size, then calls
+// `reserve` (a BuildReservation, core/requests/build_cost.h: the server
+// reserves the memory, see ReserveBuild in admission.h) once with what
+// building takes, then builds.
 absl::StatusOr<ResolvedAutomaton> ResolveAutomaton(const v1::Automaton& proto,
                                                    const ServerLimits& limits,
                                                    BuildReservation reserve);
 
-// The grid spec a GridWorld message describes (preset plus overrides, or a
-// map), checked against the server's size cap before it is built; without
-// a horizon and a preset, T = d - 1 (d is stored in *shortest_moves).
-// Calls `reserve` as ResolveAutomaton does, for the spec's search and the
-// grid world's tables.
-absl::StatusOr<GridSpec> ToGridSpec(const v1::GridWorld& proto,
-                                    const ServerLimits& limits,
-                                    int* shortest_moves,
-                                    BuildReservation reserve);
+// The plain request a GridWorld message is (enum values checked). The map
+// is not copied: the request points into `proto`.
+absl::StatusOr<GridRequest> ToGridRequest(const v1::GridWorld& proto);
 
-// The start state a request asks for: `state` (a state index, when set) or,
-// for grid worlds, `cell` (when set); neither: the automaton's start. The
-// server owns the numbering of cells, so callers never compute it.
-// INVALID_ARGUMENT naming the field and value when both are set, when a cell
-// is given for an automaton that is not a grid world, when the cell lies
-// outside the room or on an obstacle, or when the state is out of range.
-absl::StatusOr<int64_t> ResolveStart(const ResolvedAutomaton& automaton,
-                                     std::optional<int32_t> state,
-                                     const v1::Cell* cell,
-                                     absl::string_view state_field,
-                                     absl::string_view cell_field);
-
-// SCAP's start states: `states`, or `cells` mapped as above (not both);
-// neither: the automaton's start alone.
-absl::StatusOr<std::vector<int32_t>> ResolveStarts(
-    const ResolvedAutomaton& automaton,
-    const google::protobuf::RepeatedField<int32_t>& states,
+Cell ToCore(const v1::Cell& cell);
+std::vector<Cell> ToCore(
     const google::protobuf::RepeatedPtrField<v1::Cell>& cells);
 
 // Cells of states 0..width*height-1, index = state (for drawing values).

@@ -14,6 +14,7 @@
 #include "core/planning/completion_bound.h"
 #include "core/planning/dynamic_programming.h"
 #include "core/planning/stage_classes.h"
+#include "core/requests/scap_request.h"
 #include "server/automaton_mapping.h"
 #include "server/estimator_mapping.h"
 #include "server/server_state.h"
@@ -34,13 +35,7 @@ absl::StatusOr<std::shared_ptr<const StageClasses>> CachedClasses(
     ServerState& state, const ResolvedEstimator& estimator, int actions,
     int length, WorkBudget& budget);
 
-// How an admissible set is built: from the classes, or by the appendix's
-// search with a margin.
-struct AdmissibleMethod {
-  bool search = false;
-  double margin = 0;
-};
-
+// `method`: AdmissibleMethod (core/requests/scap_request.h).
 absl::StatusOr<std::shared_ptr<const AdmissibleSet>> CachedAdmissible(
     ServerState& state, const ResolvedEstimator& estimator, int actions,
     int length, double limit, AdmissibleMethod method, WorkBudget& budget);

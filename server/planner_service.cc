@@ -49,18 +49,12 @@ grpc::Status PlannerService::Estimate(
     return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
                         "include_blocks needs a BDM estimator, got LZ76");
   }
-  // Each result is a double; each block term its block's digits, a count
-  // and a double (at most one term per symbol).
-  int64_t response_bytes = 64 + int64_t{n} * 12;
-  if (request.include_blocks()) {
-    for (const std::string& digits : request.sequences()) {
-      response_bytes += static_cast<int64_t>(digits.size()) *
-                        (24 + resolved->bdm->config().block);
-    }
-  }
-  if (absl::Status s =
-          CheckResponseBytes(response_bytes, state_.limits, "the response",
-                             "the sequences or leave include_blocks unset");
+  if (absl::Status s = CheckResponseBytes(
+          EstimateResponseBytes(
+              request.sequences(),
+              request.include_blocks() ? resolved->bdm->config().block : 0),
+          state_.limits, "the response",
+          "the sequences or leave include_blocks unset");
       !s.ok()) {
     return ToGrpc(s);
   }

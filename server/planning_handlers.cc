@@ -7,9 +7,11 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/time/clock.h"
-#include "core/maps/grid_paths.h"
 #include "core/planning/objective_bounds.h"
 #include "core/planning/plan_search.h"
+#include "core/requests/bfs_path.h"
+#include "core/requests/build_cost.h"
+#include "core/requests/start_states.h"
 #include "server/admission.h"
 #include "server/automaton_mapping.h"
 #include "server/cached_values.h"
@@ -34,10 +36,13 @@ const v1::Cell* StartCellField(const Request& request) {
   return request.has_start_cell() ? &request.start_cell() : nullptr;
 }
 
-absl::StatusOr<int64_t> StartState(const ResolvedAutomaton& automaton,
+absl::StatusOr<StateId> StartState(const ResolvedAutomaton& automaton,
                                    std::optional<int32_t> state,
                                    const v1::Cell* cell) {
-  return ResolveStart(automaton, state, cell, "start_state", "start_cell");
+  return ResolveStart(
+      *automaton.automaton, automaton.room(), state,
+      cell != nullptr ? std::optional(ToCore(*cell)) : std::nullopt,
+      "start_state", "start_cell");
 }
 
 // BDM estimator for searches; the table must cover every action.
@@ -110,7 +115,7 @@ absl::StatusOr<ValidSearch> ValidateSearch(ServerState& state,
       ProgressInterval(f.has_interval, f.interval_ms);
   if (!interval.ok()) return interval.status();
   out.interval = *interval;
-  absl::StatusOr<int64_t> start_state =
+  absl::StatusOr<StateId> start_state =
       StartState(out.automaton, f.start_state, f.start_cell);
   if (!start_state.ok()) return start_state.status();
   if (f.mode == SearchMode::kPsi) {
@@ -131,8 +136,9 @@ absl::StatusOr<ValidSearch> ValidateSearch(ServerState& state,
     return s;
   }
   if (absl::Status s = CheckResponseBytes(
-          512 + ActionNamesBytes(m) + GridBytes(out.automaton), state.limits,
-          "the Summary", "the action names or the room");
+          SummaryBytes(out.automaton, /*bfs_path=*/false,
+                       f.include_action_names),
+          state.limits, "the Summary", "the action names or the room");
       !s.ok()) {
     return s;
   }
@@ -162,43 +168,6 @@ absl::StatusOr<ValidSearch> ValidateSearch(ServerState& state,
 }
 
 grpc::Status Refused(const absl::Status& status) { return ToGrpc(status); }
-
-// The path a plain breadth-first search finds from the search's start, as a
-// run of the automaton with its complexity; only where the optimal runs are
-// the shortest paths, so that it is one of the sequences COPS ranks.
-absl::StatusOr<PlanResult> BfsPath(const ValidSearch& valid) {
-  const ResolvedAutomaton& resolved = valid.automaton;
-  const Automaton& m = *resolved.automaton;
-  if (!resolved.grid.has_value()) {
-    return absl::InvalidArgumentError(
-        "include_bfs_path needs a grid world (automaton.grid), got an inline "
-        "automaton");
-  }
-  GridSpec grid = *resolved.grid;
-  grid.start = GridCell(grid, valid.options.start_state);
-  absl::StatusOr<std::vector<int>> actions = BfsPathActions(grid);
-  if (!actions.ok()) return actions.status();
-  if (static_cast<int>(actions->size()) != m.steps()) {
-    return absl::InvalidArgumentError(absl::StrFormat(
-        "include_bfs_path needs runs as long as a shortest path: from "
-        "(%d,%d) a shortest path has %d moves, but automaton.grid.horizon = "
-        "%d gives runs of %d actions; leave the horizon unset (it is then "
-        "d - 1)",
-        grid.start.x, grid.start.y, actions->size(), m.horizon(), m.steps()));
-  }
-  PlanResult out;
-  out.actions = *std::move(actions);
-  absl::StatusOr<double> reward =
-      m.Run(valid.options.start_state, out.actions, &out.states);
-  if (!reward.ok()) return reward.status();
-  out.reward = *reward;
-  out.objective = *reward;
-  const std::vector<Symbol> symbols(out.actions.begin(), out.actions.end());
-  absl::StatusOr<double> bits = valid.estimator.estimator->Estimate(symbols);
-  if (!bits.ok()) return bits.status();
-  out.complexity = *bits;
-  return out;
-}
 
 // Admits a validated search, builds it from the caches and streams it.
 template <typename Response>
@@ -257,19 +226,13 @@ grpc::Status HandleSolveOptimal(ServerState& state,
       request.automaton(), state.limits,
       [&](int64_t bytes) { return ReserveBuild(state, bytes, build_memory); });
   if (!automaton.ok()) return ToGrpc(automaton.status());
-  absl::StatusOr<int64_t> start =
+  absl::StatusOr<StateId> start =
       StartState(*automaton, StartStateField(request), StartCellField(request));
   if (!start.ok()) return ToGrpc(start.status());
   const Automaton& m = *automaton->automaton;
-  const int64_t states = m.num_states();
   if (absl::Status s = CheckResponseBytes(
-          256 + GridBytes(*automaton) +
-              (request.include_values()
-                   ? states * (9 + (automaton->grid ? kCellBytes : 0))
-                   : 0) +
-              (request.include_optimal_actions()
-                   ? int64_t{m.steps()} * states * 10
-                   : 0),
+          SolveOptimalResponseBytes(*automaton, request.include_values(),
+                                    request.include_optimal_actions()),
           state.limits, "the response",
           "the automaton or leave include_values and include_optimal_actions "
           "unset");
@@ -293,11 +256,11 @@ grpc::Status HandleSolveOptimal(ServerState& state,
   absl::StatusOr<std::unique_ptr<Admission>> admission = Admission::Admit(
       state, context, AutomatonBytes(m) + dp_bytes, dp_bytes,
       /*max_nodes=*/0, /*slot=*/false, std::move(build_memory));
-  if (!admission.ok()) return Refused(admission.status());
+  if (!admission.ok()) return ToGrpc(admission.status());
   absl::StatusOr<std::shared_ptr<const DpSolution>> dp = CachedDp(
       state, *automaton, /*keep_all_values=*/false, (*admission)->budget());
   if (!dp.ok()) return ToGrpc(dp.status());
-  const StateId s0 = static_cast<StateId>(*start);
+  const StateId s0 = *start;
   response->set_value((*dp)->Value(0, s0));
   response->set_start_state(static_cast<int32_t>(s0));
   const OptimalSequenceCount paths = CountOptimalSequences(m, **dp, s0);
@@ -349,15 +312,15 @@ grpc::Status HandleCops(ServerState& state, grpc::ServerContext* context,
   if (!valid.ok()) return ToGrpc(valid.status());
   std::optional<PlanResult> bfs_path;
   if (request.include_bfs_path()) {
-    absl::StatusOr<PlanResult> path = BfsPath(*valid);
+    absl::StatusOr<PlanResult> path =
+        BfsPath(*valid->automaton.automaton, valid->automaton.room(),
+                valid->options.start_state, *valid->estimator.estimator);
     if (!path.ok()) return ToGrpc(path.status());
-    if (absl::Status s = CheckResponseBytes(
-            512 + ActionNamesBytes(*valid->automaton.automaton) +
-                GridBytes(valid->automaton) +
-                RunBytes(*valid->automaton.automaton, /*grid=*/true,
-                         request.include_action_names()),
-            state.limits, "the Summary with bfs_path",
-            "the map or leave include_bfs_path unset");
+    if (absl::Status s =
+            CheckResponseBytes(SummaryBytes(valid->automaton, /*bfs_path=*/true,
+                                            request.include_action_names()),
+                               state.limits, "the Summary with bfs_path",
+                               "the map or leave include_bfs_path unset");
         !s.ok()) {
       return ToGrpc(s);
     }

@@ -1,13 +1,12 @@
 // Scap: stage-wise complexity-aware dynamic programming (hard and soft).
 //
-// Every fixed property of the request (enums, sizes, stage classes, limits,
-// betas, the response's size) is checked before admission; the admissible
-// sets, the stage classes and the solver then run under the request's
-// WorkBudget, which stops them at the deadline, on cancellation and at the
-// memory budget.
-#include <algorithm>
-#include <cmath>
-#include <limits>
+// Maps the request to core's ScapRequest (core/requests/scap_request.h),
+// whose rules, like every other fixed property of the request (enums,
+// sizes, start states, the response's size), are checked before admission;
+// then writes what RunScap reports, under the request's WorkBudget (which
+// stops the work at the deadline, on cancellation and at the memory
+// budget): a progress event per stage, then the result with a plan per
+// start.
 #include <optional>
 #include <string>
 #include <vector>
@@ -16,8 +15,9 @@
 #include "absl/strings/str_format.h"
 #include "absl/time/clock.h"
 #include "core/complexity/symbols.h"
-#include "core/planning/objective_bounds.h"
-#include "core/planning/scap.h"
+#include "core/requests/build_cost.h"
+#include "core/requests/scap_request.h"
+#include "core/requests/start_states.h"
 #include "server/admission.h"
 #include "server/automaton_mapping.h"
 #include "server/cached_values.h"
@@ -31,28 +31,18 @@
 namespace kplan::server {
 namespace {
 
-constexpr int kDefaultStageLength = 12;
-constexpr double kDefaultMargin = 2.0;
-
-// One value for every stage or one per stage.
-absl::StatusOr<std::vector<double>> PerStage(
-    const google::protobuf::RepeatedField<double>& values, int stages,
-    const char* field, bool allow_infinity) {
-  if (values.size() != 1 && values.size() != stages) {
-    return absl::InvalidArgumentError(
-        absl::StrFormat("%s must have 1 entry (for every stage) or %d (one "
-                        "per stage), got %d",
-                        field, stages, values.size()));
-  }
-  std::vector<double> out(stages, values[0]);
-  if (values.size() == stages) out.assign(values.begin(), values.end());
-  for (int k = 0; k < stages; ++k) {
-    const double v = out[k];
-    if (std::isnan(v) || v < 0 || (!allow_infinity && std::isinf(v))) {
-      return absl::InvalidArgumentError(absl::StrFormat(
-          "%s[%d] must be %s, got %g", field, k,
-          allow_infinity ? ">= 0 (or +inf)" : "finite and >= 0", v));
-    }
+// REQUIRES: the constraint is set.
+ScapRequest ToScapRequest(const v1::ScapRequest& proto) {
+  ScapRequest out;
+  if (proto.has_stage_length()) out.stage_length = proto.stage_length();
+  out.hard = proto.constraint_case() == v1::ScapRequest::kHard;
+  if (out.hard) {
+    const v1::ScapHard& hard = proto.hard();
+    out.limits.assign(hard.limits().begin(), hard.limits().end());
+    out.search = hard.method() == v1::ADMISSIBLE_METHOD_SEARCH;
+    if (hard.has_margin()) out.margin = hard.margin();
+  } else {
+    out.betas.assign(proto.soft().betas().begin(), proto.soft().betas().end());
   }
   return out;
 }
@@ -63,14 +53,9 @@ struct ValidScap {
   std::unique_ptr<ServerMemory::Lease> build_memory;
   ResolvedAutomaton automaton;
   ResolvedEstimator estimator;
-  int stage_length = 0;
-  std::vector<int> lengths;
   std::vector<int32_t> starts;
   SearchBudget budget;
-  bool hard = false;
-  std::vector<double> limits;  // hard
-  AdmissibleMethod method;     // hard
-  std::vector<double> betas;   // soft
+  ScapStages stages;
 };
 
 absl::StatusOr<ValidScap> Validate(ServerState& state,
@@ -80,8 +65,7 @@ absl::StatusOr<ValidScap> Validate(ServerState& state,
     return absl::InvalidArgumentError(
         "constraint must be set: give hard or soft");
   }
-  out.hard = request.constraint_case() == v1::ScapRequest::kHard;
-  if (out.hard) {
+  if (request.constraint_case() == v1::ScapRequest::kHard) {
     if (absl::Status s = CheckEnum(request.hard().method(), "hard.method");
         !s.ok()) {
       return s;
@@ -106,13 +90,6 @@ absl::StatusOr<ValidScap> Validate(ServerState& state,
       !s.ok()) {
     return s;
   }
-  out.stage_length =
-      request.has_stage_length() ? request.stage_length() : kDefaultStageLength;
-  if (absl::Status s = ScapSolver::CheckShape(m, out.stage_length); !s.ok()) {
-    return s;
-  }
-  out.lengths = StageLengths(m.steps(), out.stage_length);
-  const int stages = static_cast<int>(out.lengths.size());
   absl::StatusOr<SearchBudget> budget =
       ToCoreBudget(request.budget(), state.limits, /*default_results=*/1);
   if (!budget.ok()) return budget.status();
@@ -124,71 +101,22 @@ absl::StatusOr<ValidScap> Validate(ServerState& state,
         out.budget.max_memory_bytes, AutomatonBytes(m)));
   }
 
-  absl::StatusOr<std::vector<int32_t>> starts = ResolveStarts(
-      out.automaton, request.start_states(), request.start_cells());
+  absl::StatusOr<std::vector<int32_t>> starts =
+      ResolveStarts(m, out.automaton.room(), request.start_states(),
+                    ToCore(request.start_cells()));
   if (!starts.ok()) return starts.status();
   out.starts = *std::move(starts);
-
-  if (out.hard) {
-    const v1::ScapHard& hard = request.hard();
-    absl::StatusOr<std::vector<double>> limits =
-        PerStage(hard.limits(), stages, "hard.limits", true);
-    if (!limits.ok()) return limits.status();
-    out.limits = *std::move(limits);
-    // +inf is allowed: the search then visits all of A^l, within the
-    // request's budget.
-    if (hard.has_margin() && !(hard.margin() >= 0)) {
-      return absl::InvalidArgumentError(
-          absl::StrFormat("hard.margin must be >= 0, got %g", hard.margin()));
-    }
-    out.method.search = hard.method() == v1::ADMISSIBLE_METHOD_SEARCH;
-    out.method.margin = hard.has_margin() ? hard.margin() : kDefaultMargin;
-    if (!out.method.search) {
-      // The classes of every stage length, counted without enumerating.
-      for (int len : out.lengths) {
-        const int64_t count = StageClasses::Count(m.num_actions(), len);
-        const int64_t bytes = count * StageClasses::kPeakBytesPerClass;
-        if (count > StageClasses::kDefaultMaxClasses ||
-            bytes > out.budget.max_memory_bytes) {
-          return absl::InvalidArgumentError(absl::StrFormat(
-              "stage_length %d with %d actions has %d stage classes (about "
-              "%d bytes to sort), more than this server handles (%d classes, "
-              "budget.max_memory_bytes = %d); use a shorter stage_length or "
-              "hard.method ADMISSIBLE_METHOD_SEARCH",
-              len, m.num_actions(), count, bytes,
-              StageClasses::kDefaultMaxClasses, out.budget.max_memory_bytes));
-        }
-      }
-    }
-  } else {
-    absl::StatusOr<std::vector<double>> betas =
-        PerStage(request.soft().betas(), stages, "soft.betas", false);
-    if (!betas.ok()) return betas.status();
-    out.betas = *std::move(betas);
-    for (int k = 0; k < stages; ++k) {
-      if (absl::Status s = CheckBeta(
-              out.betas[k],
-              MaxComplexityBits(*out.estimator.table,
-                                out.estimator.bdm->config(), out.lengths[k]),
-              m.reward_bound(), absl::StrFormat("soft.betas[%d]", k));
-          !s.ok()) {
-        return s;
-      }
-    }
-  }
-
-  const bool grid = out.automaton.grid.has_value();
-  const int64_t result_bytes =
-      512 + GridBytes(out.automaton) + ActionNamesBytes(m) +
-      int64_t{stages} * 20 +
-      (request.include_values()
-           ? int64_t{m.num_states()} * (9 + (grid ? kCellBytes : 0))
-           : 0) +
-      static_cast<int64_t>(out.starts.size()) *
-          (RunBytes(m, grid, request.include_action_names()) +
-           int64_t{stages} * 9);
+  absl::StatusOr<ScapStages> stages =
+      CheckScap(ToScapRequest(request), m, *out.estimator.bdm,
+                out.budget.max_memory_bytes);
+  if (!stages.ok()) return stages.status();
+  out.stages = *std::move(stages);
   if (absl::Status s = CheckResponseBytes(
-          result_bytes, state.limits, "the ScapResult",
+          ScapResultBytes(out.automaton, out.stages.count(),
+                          static_cast<int64_t>(out.starts.size()),
+                          request.include_values(),
+                          request.include_action_names()),
+          state.limits, "the ScapResult",
           "start_states, the horizon, or leave include_values and "
           "include_action_names unset");
       !s.ok()) {
@@ -197,15 +125,72 @@ absl::StatusOr<ValidScap> Validate(ServerState& state,
   return out;
 }
 
-grpc::Status Failed(const absl::Status& status, const std::string& field) {
-  // A stop of the request's own budget is reported as such; other errors
-  // name the field whose work failed.
-  if (absl::IsDeadlineExceeded(status) || absl::IsCancelled(status)) {
-    return ToGrpc(status);
+// Writes what RunScap reports: each stage's progress event at once (a
+// client gone cancels the work), the plans into the result.
+class ScapWriter final : public ScapSink {
+ public:
+  ScapWriter(const ValidScap& valid, bool include_action_names,
+             absl::Time start_time,
+             grpc::ServerWriter<v1::ScapResponse>* writer, WorkBudget& budget,
+             v1::ScapResult* result)
+      : valid_(valid),
+        include_action_names_(include_action_names),
+        start_time_(start_time),
+        writer_(writer),
+        budget_(budget),
+        result_(result) {
+    if (valid.stages.hard) {
+      result->mutable_admissible_sequences()->Resize(valid.stages.count(), 0);
+    }
   }
-  return grpc::Status(static_cast<grpc::StatusCode>(status.code()),
-                      absl::StrCat(field, ": ", status.message()));
-}
+
+  void StageReady(int stage, int64_t admissible_sequences) override {
+    result_->set_admissible_sequences(stage, admissible_sequences);
+    v1::ScapResponse event;
+    v1::ScapStageProgress* p = event.mutable_progress();
+    p->set_stage(stage);
+    p->set_stages(valid_.stages.count());
+    p->set_admissible_sequences(admissible_sequences);
+    p->set_elapsed_seconds(absl::ToDoubleSeconds(absl::Now() - start_time_));
+    if (!writer_->Write(event)) budget_.Cancel();
+  }
+
+  void Plan(int32_t start, const ScapPlan* plan) override {
+    const Automaton& m = *valid_.automaton.automaton;
+    const GridSpec* grid = valid_.automaton.room();
+    v1::ScapPlan* out = result_->add_plans();
+    out->set_start_state(start);
+    if (grid != nullptr) {
+      *out->mutable_start_cell() =
+          ToProto(GridCell(*grid, static_cast<StateId>(start)));
+    }
+    if (plan == nullptr) return;
+    out->set_feasible(true);
+    for (int a : plan->actions) {
+      out->add_actions(a);
+      if (include_action_names_) out->add_action_names(m.action_names()[a]);
+    }
+    if (std::optional<std::string> digits =
+            FormatDigits(plan->actions, m.num_actions())) {
+      out->set_digits(*digits);
+    }
+    for (StateId s : plan->states) out->add_states(s);
+    if (grid != nullptr) {
+      AppendCells(*grid, plan->states, out->mutable_cells());
+    }
+    out->set_reward(plan->reward);
+    for (double c : plan->stage_complexity) out->add_stage_complexity(c);
+    out->set_objective(plan->objective);
+  }
+
+ private:
+  const ValidScap& valid_;
+  const bool include_action_names_;
+  const absl::Time start_time_;
+  grpc::ServerWriter<v1::ScapResponse>* writer_;
+  WorkBudget& budget_;
+  v1::ScapResult* result_;
+};
 
 }  // namespace
 
@@ -217,7 +202,6 @@ grpc::Status HandleScap(ServerState& state, grpc::ServerContext* context,
   absl::StatusOr<ValidScap> valid = Validate(state, request);
   if (!valid.ok()) return ToGrpc(valid.status());
   const Automaton& m = *valid->automaton.automaton;
-  const int stages = static_cast<int>(valid->lengths.size());
   // The memory budget covers the automaton and all the work.
   absl::StatusOr<std::unique_ptr<Admission>> admission = Admission::Admit(
       state, context, valid->budget.max_memory_bytes,
@@ -227,47 +211,21 @@ grpc::Status HandleScap(ServerState& state, grpc::ServerContext* context,
   ActiveSearch active(state.metrics);
   WorkBudget& budget = (*admission)->budget();
 
-  auto progress = [&](int k, int64_t admissible) {
-    v1::ScapResponse event;
-    v1::ScapStageProgress* p = event.mutable_progress();
-    p->set_stage(k);
-    p->set_stages(stages);
-    p->set_admissible_sequences(admissible);
-    p->set_elapsed_seconds(absl::ToDoubleSeconds(absl::Now() - start_time));
-    if (!writer->Write(event)) budget.Cancel();
-  };
+  log.Add("constraint", valid->stages.hard ? "hard" : "soft");
   v1::ScapResponse final_event;
   v1::ScapResult* result = final_event.mutable_result();
-  absl::StatusOr<ScapSolution> solution;
-  if (valid->hard) {
-    std::vector<std::shared_ptr<const AdmissibleSet>> sets(stages);
-    for (int k = stages - 1; k >= 0; --k) {
-      absl::StatusOr<std::shared_ptr<const AdmissibleSet>> set =
-          CachedAdmissible(state, valid->estimator, m.num_actions(),
-                           valid->lengths[k], valid->limits[k], valid->method,
-                           budget);
-      if (!set.ok()) {
-        return Failed(set.status(), absl::StrFormat("hard.limits[%d]", k));
-      }
-      progress(k, static_cast<int64_t>((*set)->size()));
-      sets[k] = *std::move(set);
-    }
-    std::vector<const AdmissibleSet*> views;
-    for (const auto& s : sets) {
-      views.push_back(s.get());
-      result->add_admissible_sequences(static_cast<int64_t>(s->size()));
-    }
-    solution = ScapSolver::SolveHard(m, valid->stage_length, views,
-                                     /*threads=*/1, &budget);
-    log.Add("constraint", "hard");
-  } else {
-    solution = ScapSolver::SolveSoft(
-        m, valid->stage_length, valid->estimator.table,
-        valid->estimator.bdm->config(), valid->betas, /*threads=*/1, &budget);
-    log.Add("constraint", "soft");
-  }
-  if (!solution.ok()) return Failed(solution.status(), "solving");
-  for (int len : valid->lengths) result->add_stage_lengths(len);
+  ScapWriter sink(*valid, request.include_action_names(), start_time, writer,
+                  budget, result);
+  absl::StatusOr<ScapSolution> solution = RunScap(
+      valid->stages, m, *valid->estimator.bdm, valid->estimator.table,
+      valid->starts,
+      [&](int length, double limit, const AdmissibleMethod& method) {
+        return CachedAdmissible(state, valid->estimator, m.num_actions(),
+                                length, limit, method, budget);
+      },
+      sink, budget);
+  if (!solution.ok()) return ToGrpc(solution.status());
+  for (int len : valid->stages.lengths) result->add_stage_lengths(len);
   if (request.include_values()) {
     for (int s = 0; s < m.num_states(); ++s) {
       result->add_values(solution->Value(0, s));
@@ -275,39 +233,6 @@ grpc::Status HandleScap(ServerState& state, grpc::ServerContext* context,
   }
   for (const std::string& name : m.action_names()) {
     result->add_action_names(name);
-  }
-  for (int32_t start : valid->starts) {
-    v1::ScapPlan* plan = result->add_plans();
-    plan->set_start_state(start);
-    if (valid->automaton.grid.has_value()) {
-      *plan->mutable_start_cell() = ToProto(
-          GridCell(*valid->automaton.grid, static_cast<StateId>(start)));
-    }
-    absl::StatusOr<ScapPlan> extracted = solution->Extract(
-        m, *valid->estimator.bdm, static_cast<StateId>(start));
-    if (!extracted.ok()) {
-      if (absl::IsFailedPrecondition(extracted.status())) continue;
-      return ToGrpc(extracted.status());
-    }
-    plan->set_feasible(true);
-    for (int a : extracted->actions) {
-      plan->add_actions(a);
-      if (request.include_action_names()) {
-        plan->add_action_names(m.action_names()[a]);
-      }
-    }
-    if (std::optional<std::string> digits =
-            FormatDigits(extracted->actions, m.num_actions())) {
-      plan->set_digits(*digits);
-    }
-    for (StateId s : extracted->states) plan->add_states(s);
-    if (valid->automaton.grid.has_value()) {
-      AppendCells(*valid->automaton.grid, extracted->states,
-                  plan->mutable_cells());
-    }
-    plan->set_reward(extracted->reward);
-    for (double c : extracted->stage_complexity) plan->add_stage_complexity(c);
-    plan->set_objective(extracted->objective);
   }
   if (valid->automaton.grid.has_value()) {
     *result->mutable_grid() = GridAsBuilt(valid->automaton);
@@ -317,7 +242,7 @@ grpc::Status HandleScap(ServerState& state, grpc::ServerContext* context,
   }
   result->set_elapsed_seconds(absl::ToDoubleSeconds(absl::Now() - start_time));
   writer->Write(final_event);
-  log.Add("stages", stages);
+  log.Add("stages", valid->stages.count());
   log.Add("states", m.num_states());
   return grpc::Status::OK;
 }

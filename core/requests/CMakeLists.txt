@@ -1,0 +1,6 @@
+target_sources(kplan_core PRIVATE
+  bfs_path.cc
+  build_cost.cc
+  grid_request.cc
+  scap_request.cc
+  start_states.cc)
