@@ -95,6 +95,31 @@ std::vector<Case> Catalogue() {
        },
        kInvalid,
        {"automaton.grid.start (1,1) is a goal", "automaton.grid.horizon"}},
+      {"grid without preset, map or size (it was a silent 10 x 10)",
+       Rpc::kCops,
+       [](C& c, P&, S&) {
+         auto* g = c.mutable_automaton()->mutable_grid();
+         g->set_preset(v1::GRID_PRESET_UNSPECIFIED);
+         g->clear_size();
+         g->add_goals()->set_x(3);
+         g->mutable_goals(0)->set_y(3);
+       },
+       kInvalid,
+       {"automaton.grid.width and automaton.grid.height (or size, map or "
+        "preset) are required without a preset, got none"}},
+      {"grid without preset or map whose width is given alone",
+       Rpc::kSolve,
+       [](C& c, P&, S&) {
+         auto* g = c.mutable_automaton()->mutable_grid();
+         g->set_preset(v1::GRID_PRESET_UNSPECIFIED);
+         g->clear_size();
+         g->set_width(7);
+         g->add_goals()->set_x(3);
+         g->mutable_goals(0)->set_y(3);
+       },
+       kInvalid,
+       {"automaton.grid.height (or size, map or preset) is required without "
+        "a preset, got only automaton.grid.width = 7"}},
       {"goal outside the room",
        Rpc::kCops,
        [](C& c, P&, S&) {
