@@ -1,7 +1,9 @@
 // Maps a kplan.v1.Estimator message to a ready core estimator.
 //
-// Unset fields get their documented defaults; every error is
-// INVALID_ARGUMENT and names the field ("estimator.block ...") and value.
+// A message mapper only: the defaults and rules are core's
+// (core/requests/estimator_request.h); enum values are checked here. Every
+// error is INVALID_ARGUMENT and names the field ("estimator.block ...") and
+// value.
 #ifndef KPLAN_SERVER_ESTIMATOR_MAPPING_H_
 #define KPLAN_SERVER_ESTIMATOR_MAPPING_H_
 
