@@ -5,6 +5,7 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
+#include "core/requests/grid_request.h"
 #include "google/protobuf/io/coded_stream.h"
 #include "google/protobuf/io/zero_copy_stream_impl_lite.h"
 #include "server/enum_check.h"
@@ -54,11 +55,6 @@ GridGoalPosition ToCore(v1::GridGoalPosition position) {
   }
 }
 
-template <typename T>
-std::optional<T> Optional(bool has, T value) {
-  return has ? std::optional<T>(value) : std::nullopt;
-}
-
 absl::StatusOr<ResolvedAutomaton> ResolveInline(
     const v1::InlineAutomaton& proto, const ServerLimits& limits,
     BuildReservation reserve) {
@@ -100,6 +96,39 @@ absl::StatusOr<ResolvedAutomaton> ResolveInline(
   return out;
 }
 
+using ::kplan::server::ToCore;  // the cells' (automaton_mapping.h)
+
+// The plain request a GridWorld message is (enum values checked). The map
+// is not copied: the request points into `proto`.
+absl::StatusOr<GridRequest> ToGridRequest(const v1::GridWorld& proto) {
+  if (absl::Status s = CheckEnum(proto.preset(), "automaton.grid.preset");
+      !s.ok()) {
+    return s;
+  }
+  if (absl::Status s = CheckEnum(proto.actions(), "automaton.grid.actions");
+      !s.ok()) {
+    return s;
+  }
+  if (absl::Status s =
+          CheckEnum(proto.goal_position(), "automaton.grid.goal_position");
+      !s.ok()) {
+    return s;
+  }
+  GridRequest out;
+  out.preset = ToCore(proto.preset());
+  if (proto.has_size()) out.size = proto.size();
+  if (proto.has_width()) out.width = proto.width();
+  if (proto.has_height()) out.height = proto.height();
+  out.actions = ToCore(proto.actions());
+  if (proto.has_start()) out.start = ToCore(proto.start());
+  out.goals = ToCore(proto.goals());
+  out.goal_position = ToCore(proto.goal_position());
+  out.obstacles = ToCore(proto.obstacles());
+  if (proto.has_horizon()) out.horizon = proto.horizon();
+  out.map = proto.map();
+  return out;
+}
+
 absl::StatusOr<ResolvedAutomaton> ResolveGrid(const v1::GridWorld& proto,
                                               const ServerLimits& limits,
                                               BuildReservation reserve) {
@@ -119,35 +148,6 @@ absl::StatusOr<ResolvedAutomaton> ResolveGrid(const v1::GridWorld& proto,
 }
 
 }  // namespace
-
-absl::StatusOr<GridRequest> ToGridRequest(const v1::GridWorld& proto) {
-  if (absl::Status s = CheckEnum(proto.preset(), "automaton.grid.preset");
-      !s.ok()) {
-    return s;
-  }
-  if (absl::Status s = CheckEnum(proto.actions(), "automaton.grid.actions");
-      !s.ok()) {
-    return s;
-  }
-  if (absl::Status s =
-          CheckEnum(proto.goal_position(), "automaton.grid.goal_position");
-      !s.ok()) {
-    return s;
-  }
-  GridRequest out;
-  out.preset = ToCore(proto.preset());
-  out.size = Optional(proto.has_size(), proto.size());
-  out.width = Optional(proto.has_width(), proto.width());
-  out.height = Optional(proto.has_height(), proto.height());
-  out.actions = ToCore(proto.actions());
-  if (proto.has_start()) out.start = ToCore(proto.start());
-  out.goals = ToCore(proto.goals());
-  out.goal_position = ToCore(proto.goal_position());
-  out.obstacles = ToCore(proto.obstacles());
-  out.horizon = Optional(proto.has_horizon(), proto.horizon());
-  out.map = proto.map();
-  return out;
-}
 
 Cell ToCore(const v1::Cell& cell) { return Cell{cell.x(), cell.y()}; }
 

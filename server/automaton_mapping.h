@@ -19,7 +19,6 @@
 #include "core/automaton/automaton.h"
 #include "core/automaton/grid_world.h"
 #include "core/requests/build_cost.h"
-#include "core/requests/grid_request.h"
 #include "kplan/v1/automaton.pb.h"
 #include "server/server_limits.h"
 
@@ -51,10 +50,6 @@ struct ResolvedAutomaton {
 absl::StatusOr<ResolvedAutomaton> ResolveAutomaton(const v1::Automaton& proto,
                                                    const ServerLimits& limits,
                                                    BuildReservation reserve);
-
-// The plain request a GridWorld message is (enum values checked). The map
-// is not copied: the request points into `proto`.
-absl::StatusOr<GridRequest> ToGridRequest(const v1::GridWorld& proto);
 
 Cell ToCore(const v1::Cell& cell);
 std::vector<Cell> ToCore(

@@ -36,11 +36,6 @@ v1::Partition ToProto(Partition p) {
   return v1::PARTITION_UNSPECIFIED;
 }
 
-template <typename T>
-std::optional<T> Optional(bool has, T value) {
-  return has ? std::optional<T>(value) : std::nullopt;
-}
-
 }  // namespace
 
 absl::StatusOr<ResolvedEstimator> ResolveEstimator(const v1::Estimator& proto,
@@ -57,10 +52,10 @@ absl::StatusOr<ResolvedEstimator> ResolveEstimator(const v1::Estimator& proto,
                                                          : EstimatorKind::kBdm;
   request.table = proto.table();
   request.partition = ToCore(proto.partition());
-  request.block = Optional(proto.has_block(), proto.block());
-  request.min_length = Optional(proto.has_min_length(), proto.min_length());
-  request.shift = Optional(proto.has_shift(), proto.shift());
-  request.alphabet = Optional(proto.has_alphabet(), proto.alphabet());
+  if (proto.has_block()) request.block = proto.block();
+  if (proto.has_min_length()) request.min_length = proto.min_length();
+  if (proto.has_shift()) request.shift = proto.shift();
+  if (proto.has_alphabet()) request.alphabet = proto.alphabet();
   absl::StatusOr<BuiltEstimator> built = BuildEstimator(request, tables);
   if (!built.ok()) return built.status();
   ResolvedEstimator out;
