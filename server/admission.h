@@ -58,7 +58,7 @@ class Admission {
 };
 
 // Memory for building a request's automaton before it is admitted (see
-// BuildReservation in automaton_mapping.h), held by `lease` until the
+// BuildReservation in core/requests/build_cost.h), held by `lease` until the
 // caller hands it to Admit().
 // INVALID_ARGUMENT when it exceeds --max_memory_bytes (no budget could hold the
 // automaton); RESOURCE_EXHAUSTED when the server's memory is in use, before
