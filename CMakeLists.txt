@@ -19,10 +19,12 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(KPLAN_BUILD_SERVICE "Build the gRPC server, CLI and their tests" ON)
 option(KPLAN_BUILD_TESTS "Build the test suite" ON)
 option(KPLAN_BUILD_BENCH "Build the benchmarks" ON)
-# The core modules to build (with their tests, benchmarks and tools); a
-# subset is handy while a module is being written.
-set(KPLAN_MODULES "complexity;ctm;automaton;maps;planning" CACHE STRING
-    "Core modules to build")
+# The core folders whose tests, benchmarks and tools are built: "all", or a
+# list (util, memory and budget always come too); a subset is handy while a
+# module is being written. The folders' libraries are built as far as
+# something links them (core/CMakeLists.txt).
+set(KPLAN_MODULES "all" CACHE STRING
+    "Core modules to build: all, or a list such as complexity;planning")
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 

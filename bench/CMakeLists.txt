@@ -8,7 +8,7 @@ function(kplan_add_bench name)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 endfunction()
 
-foreach(module ${KPLAN_MODULES})
+foreach(module ${KPLAN_MODULES_BUILT})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

@@ -14,7 +14,7 @@ add_library(kplan_cli STATIC
   output.cc
   render.cc)
 target_include_directories(kplan_cli PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(kplan_cli PUBLIC kplan_proto kplan_core absl::status
+target_link_libraries(kplan_cli PUBLIC kplan_proto kplan_maps absl::status
   absl::statusor absl::flags absl::flags_usage absl::strings absl::time)
 
 # kplan: the command-line client.
@@ -28,6 +28,6 @@ add_executable(kplan
   request_flags.cc
   scenarios.cc
   tables_command.cc)
-target_link_libraries(kplan PRIVATE kplan_cli kplan_server_scrape kplan_core
-  kplan_proto absl::status absl::statusor absl::flags absl::flags_usage
+target_link_libraries(kplan PRIVATE kplan_cli kplan_server_scrape kplan_maps
+  kplan_util kplan_proto absl::status absl::statusor absl::flags absl::flags_usage
   absl::strings absl::time)

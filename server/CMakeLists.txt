@@ -14,8 +14,12 @@ add_library(kplan_service STATIC
   search_mapping.cc
   table_info.cc)
 find_package(prometheus-cpp CONFIG REQUIRED)
-target_link_libraries(kplan_service PUBLIC kplan_core kplan_proto spdlog::spdlog
-  prometheus-cpp::pull)
+# The core folders a request reaches; never core/ctm, the offline CTM builder
+# (tests/structure checks the binary).
+target_link_libraries(kplan_service PUBLIC kplan_planning kplan_maps
+  kplan_automaton kplan_complexity kplan_budget kplan_memory kplan_util
+  kplan_proto spdlog::spdlog prometheus-cpp::pull absl::flat_hash_map
+  absl::synchronization absl::status absl::statusor absl::strings)
 target_compile_definitions(kplan_service PRIVATE KPLAN_VERSION="${PROJECT_VERSION}")
 
 # Where kplan-server finds its tables without --ctm_dir (server/table_dirs.h):
@@ -24,7 +28,7 @@ target_compile_definitions(kplan_service PRIVATE KPLAN_VERSION="${PROJECT_VERSIO
 # (bin/ -> share/kplan/ctm), then the checkout's data/ctm seen from the
 # binary's folder in this build tree.
 add_library(kplan_table_dirs STATIC table_dirs.cc)
-target_link_libraries(kplan_table_dirs PUBLIC kplan_core absl::status
+target_link_libraries(kplan_table_dirs PUBLIC kplan_complexity absl::status
   absl::statusor absl::strings)
 
 add_executable(kplan-server main.cc)

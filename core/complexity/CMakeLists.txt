@@ -1,4 +1,4 @@
-target_sources(kplan_core PRIVATE
+target_sources(kplan_complexity PRIVATE
   bdm.cc
   ctm_table.cc
   ctm_table_io.cc
@@ -7,3 +7,5 @@ target_sources(kplan_core PRIVATE
   lz76.cc
   normalized_index.cc
   symbols.cc)
+target_link_libraries(kplan_complexity PUBLIC absl::inlined_vector
+  absl::status absl::statusor absl::str_format absl::strings absl::span)

@@ -1,2 +1,2 @@
-target_sources(kplan_core PRIVATE
+target_sources(kplan_memory PRIVATE
   chunk_pool.cc)

@@ -1,4 +1,4 @@
-target_sources(kplan_core PRIVATE
+target_sources(kplan_planning PRIVATE
   admissible_set.cc
   brute_force.cc
   completion_bound.cc
@@ -8,3 +8,5 @@ target_sources(kplan_core PRIVATE
   scap.cc
   search_types.cc
   stage_classes.cc)
+target_link_libraries(kplan_planning PUBLIC absl::status absl::statusor
+  absl::str_format absl::time absl::span)

@@ -2,7 +2,7 @@
 # (GridMap, core/maps/movingai.h) and start/goal problems on them, for the
 # benchmarks, tests and kplan-mapgen.
 add_library(kplan_map_generators STATIC map_generators.cc)
-target_link_libraries(kplan_map_generators PUBLIC kplan_core)
+target_link_libraries(kplan_map_generators PUBLIC kplan_maps kplan_automaton)
 
 # kplan-mapgen: writes a generated map as .map and, optionally, a .scen.
 add_executable(kplan-mapgen mapgen_main.cc)
