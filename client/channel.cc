@@ -1,18 +1,14 @@
 #include "client/channel.h"
 
-#include <cerrno>
 #include <chrono>
-#include <cstdio>
 #include <cstdlib>
-#include <cstring>
-#include <fstream>
-#include <sstream>
 
 #include "absl/flags/flag.h"
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/str_cat.h"
 #include "client/command_line.h"
+#include "core/util/pem_file.h"
 
 ABSL_FLAG(std::string, server, "localhost:50051", "kplan-server address");
 ABSL_FLAG(int, timeout_ms, 30000, "Deadline of each RPC, in milliseconds");
@@ -31,23 +27,6 @@ ABSL_FLAG(std::string, tls_server_name, "",
 namespace kplan::client {
 namespace {
 
-absl::StatusOr<std::string> ReadFile(const char* flag,
-                                     const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    return absl::NotFoundError(
-        absl::StrCat("--", flag, "=", path,
-                     ": cannot read the file: ", std::strerror(errno)));
-  }
-  std::stringstream text;
-  text << in.rdbuf();
-  if (text.str().find("-----BEGIN ") == std::string::npos) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("--", flag, "=", path, ": not a PEM file"));
-  }
-  return text.str();
-}
-
 absl::StatusOr<std::shared_ptr<grpc::Channel>> TryMakeChannel() {
   const std::string ca_file = absl::GetFlag(FLAGS_tls_ca_file);
   const std::string cert_file = absl::GetFlag(FLAGS_tls_cert_file);
@@ -64,14 +43,17 @@ absl::StatusOr<std::shared_ptr<grpc::Channel>> TryMakeChannel() {
   }
   grpc::SslCredentialsOptions options;
   if (!ca_file.empty()) {
-    absl::StatusOr<std::string> ca = ReadFile("tls_ca_file", ca_file);
+    absl::StatusOr<std::string> ca =
+        ReadPemFile(ca_file, "CERTIFICATE", "--tls_ca_file");
     if (!ca.ok()) return ca.status();
     options.pem_root_certs = *std::move(ca);
   }
   if (!cert_file.empty()) {
-    absl::StatusOr<std::string> cert = ReadFile("tls_cert_file", cert_file);
+    absl::StatusOr<std::string> cert =
+        ReadPemFile(cert_file, "CERTIFICATE", "--tls_cert_file");
     if (!cert.ok()) return cert.status();
-    absl::StatusOr<std::string> key = ReadFile("tls_key_file", key_file);
+    absl::StatusOr<std::string> key =
+        ReadPemFile(key_file, "PRIVATE KEY", "--tls_key_file");
     if (!key.ok()) return key.status();
     options.pem_cert_chain = *std::move(cert);
     options.pem_private_key = *std::move(key);

@@ -3,7 +3,6 @@
 // (text), or a kplan.v1.SequenceComplexity (jsonl).
 #include <algorithm>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -12,11 +11,14 @@
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "absl/strings/str_split.h"
+#include "absl/strings/string_view.h"
 #include "client/channel.h"
 #include "client/command_line.h"
 #include "client/commands.h"
 #include "client/output.h"
 #include "client/request_flags.h"
+#include "core/util/read_file.h"
 #include "kplan/v1/cli.pb.h"
 #include "kplan/v1/planner.grpc.pb.h"
 
@@ -35,21 +37,21 @@ namespace {
 
 bool ReadSequences(const std::string& path, std::vector<std::string>* out,
                    std::string* error) {
-  std::ifstream file;
-  std::istream* in = &std::cin;
-  if (path != "-") {
-    file.open(path);
-    if (!file) {
-      *error = "cannot open --input " + path;
-      return false;
-    }
-    in = &file;
+  auto add = [out](absl::string_view line) {
+    line = absl::StripAsciiWhitespace(line);
+    if (!line.empty() && line[0] != '#') out->emplace_back(line);
+  };
+  if (path == "-") {
+    for (std::string line; std::getline(std::cin, line);) add(line);
+    return true;
   }
-  std::string line;
-  while (std::getline(*in, line)) {
-    absl::StripAsciiWhitespace(&line);
-    if (!line.empty() && line[0] != '#') out->push_back(line);
+  absl::StatusOr<std::string> text =
+      ReadFileBounded(path, kMaxInputFileBytes, "--input");
+  if (!text.ok()) {
+    *error = std::string(text.status().message());
+    return false;
   }
+  for (absl::string_view line : absl::StrSplit(*text, '\n')) add(line);
   return true;
 }
 

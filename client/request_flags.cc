@@ -1,9 +1,7 @@
 #include "client/request_flags.h"
 
 #include <cstdint>
-#include <fstream>
 #include <optional>
-#include <sstream>
 
 #include "absl/flags/flag.h"
 #include "absl/strings/escaping.h"
@@ -11,6 +9,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "client/command_line.h"
+#include "core/util/read_file.h"
 #include "google/protobuf/util/json_util.h"
 
 ABSL_FLAG(std::string, estimator, "",
@@ -235,14 +234,7 @@ absl::Status ApplyGridFlags(v1::Automaton* automaton) {
 }
 
 absl::StatusOr<std::string> ReadMapFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("--map ", path, ": cannot open the file"));
-  }
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  return ReadFileBounded(path, kMaxInputFileBytes, "--map");
 }
 
 absl::Status ApplyBudgetFlags(v1::SearchBudget* budget) {
@@ -265,17 +257,13 @@ absl::Status ApplyBudgetFlags(v1::SearchBudget* budget) {
 absl::Status LoadSpec(google::protobuf::Message* request) {
   const std::string path = absl::GetFlag(FLAGS_spec);
   if (path.empty()) return absl::OkStatus();
-  std::ifstream in(path);
-  if (!in) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("--spec ", path, ": cannot open the file"));
-  }
-  std::stringstream ss;
-  ss << in.rdbuf();
+  absl::StatusOr<std::string> text =
+      ReadFileBounded(path, kMaxInputFileBytes, "--spec");
+  if (!text.ok()) return text.status();
   google::protobuf::util::JsonParseOptions options;
   options.ignore_unknown_fields = false;
   auto status =
-      google::protobuf::util::JsonStringToMessage(ss.str(), request, options);
+      google::protobuf::util::JsonStringToMessage(*text, request, options);
   if (!status.ok()) {
     return absl::InvalidArgumentError(
         absl::StrCat("--spec ", path, ": ", status.ToString()));

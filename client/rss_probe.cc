@@ -1,14 +1,15 @@
 #include "client/rss_probe.h"
 
-#include <fstream>
 #include <string>
 
 #include "absl/status/status.h"
 #include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
 #include "client/metrics_scrape.h"
+#include "core/util/read_file.h"
 
 namespace kplan::client {
 namespace {
@@ -45,13 +46,12 @@ absl::StatusOr<RssProbe> RssProbe::ForMetricsUrl(const std::string& url) {
 
 absl::StatusOr<double> RssProbe::Read() const {
   if (pid_ > 0) {
-    std::ifstream in(absl::StrCat("/proc/", pid_, "/status"));
-    if (!in) {
+    absl::StatusOr<std::string> status = ReadFileBounded(
+        absl::StrCat("/proc/", pid_, "/status"), kMaxProcFileBytes);
+    if (!status.ok()) {
       return absl::UnavailableError(absl::StrCat("no process ", pid_));
     }
-    std::string line;
-    while (std::getline(in, line)) {
-      absl::string_view v = line;
+    for (absl::string_view v : absl::StrSplit(*status, '\n')) {
       if (!absl::ConsumePrefix(&v, "VmRSS:")) continue;
       v = absl::StripAsciiWhitespace(v);
       absl::ConsumeSuffix(&v, "kB");

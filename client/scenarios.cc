@@ -2,10 +2,8 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <optional>
-#include <sstream>
 
 #include "absl/flags/declare.h"
 #include "absl/flags/flag.h"
@@ -19,6 +17,7 @@
 #include "client/render.h"
 #include "client/request_flags.h"
 #include "core/maps/grid_paths.h"
+#include "core/util/read_file.h"
 #include "kplan/v1/cli.pb.h"
 #include "kplan/v1/planner.grpc.pb.h"
 
@@ -37,19 +36,6 @@ ABSL_DECLARE_FLAG(std::string, map);
 
 namespace kplan::client {
 namespace {
-
-// Reads a whole file; the error names `what`.
-absl::StatusOr<std::string> ReadFile(const std::string& path,
-                                     const std::string& what) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(what, " ", path, ": cannot open the file"));
-  }
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // [begin, end) from --scen_index / --scen_range over `count` problems.
 absl::StatusOr<std::pair<int64_t, int64_t>> SelectedRange(int64_t count) {
@@ -179,7 +165,8 @@ absl::StatusOr<std::vector<ScenarioProblem>> LoadScenarioProblems() {
         "--scen gives the start and the goal: do not give --start or --goal "
         "too");
   }
-  absl::StatusOr<std::string> text = ReadFile(scen_path, "--scen");
+  absl::StatusOr<std::string> text =
+      ReadFileBounded(scen_path, kMaxInputFileBytes, "--scen");
   if (!text.ok()) return text.status();
   absl::StatusOr<std::vector<Scenario>> scenarios =
       ParseMovingAiScenarios(*text);

@@ -1,32 +1,43 @@
 #include "server/memory_defaults.h"
 
 #include <algorithm>
-#include <fstream>
 #include <string>
 
+#include "absl/status/statusor.h"
+#include "absl/strings/ascii.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_format.h"
+#include "absl/strings/str_split.h"
+#include "absl/strings/string_view.h"
+#include "absl/strings/strip.h"
+#include "core/util/read_file.h"
 
 namespace kplan::server {
 namespace {
 
 // A number of bytes in a one-line file ("max" or unreadable: 0).
 int64_t ReadBytes(const char* path) {
-  std::ifstream in(path);
-  std::string text;
-  if (!(in >> text)) return 0;
+  absl::StatusOr<std::string> text = ReadFileBounded(path, kMaxProcFileBytes);
   int64_t value = 0;
-  if (!absl::SimpleAtoi(text, &value) || value <= 0) return 0;
+  if (!text.ok() ||
+      !absl::SimpleAtoi(absl::StripAsciiWhitespace(*text), &value) ||
+      value <= 0) {
+    return 0;
+  }
   return value;
 }
 
+// "MemTotal: <kib> kB" of /proc/meminfo, in bytes (0 if unreadable).
 int64_t MemTotal() {
-  std::ifstream in("/proc/meminfo");
-  std::string key;
-  int64_t kib = 0;
-  std::string unit;
-  while (in >> key >> kib >> unit) {
-    if (key == "MemTotal:") return kib * 1024;
+  absl::StatusOr<std::string> text =
+      ReadFileBounded("/proc/meminfo", kMaxProcFileBytes);
+  if (!text.ok()) return 0;
+  for (absl::string_view line : absl::StrSplit(*text, '\n')) {
+    if (!absl::ConsumePrefix(&line, "MemTotal:")) continue;
+    absl::ConsumeSuffix(&line, "kB");
+    int64_t kib = 0;
+    if (!absl::SimpleAtoi(absl::StripAsciiWhitespace(line), &kib)) return 0;
+    return kib * 1024;
   }
   return 0;
 }
@@ -59,7 +70,7 @@ absl::Status ResolveMemoryCaps(ServerLimits& limits, const CacheSizes& caches) {
   if (limits.max_server_memory_bytes == 0) {
     const int64_t available = AvailableMemoryBytes();
     limits.max_server_memory_bytes =
-        available > 0 ? available / 4 * 3 : int64_t{16} << 30;
+        available > 0 ? available / 4 * 3 : kUnknownMemoryServerBytes;
   }
   const int64_t fixed = static_cast<int64_t>(
       caches.dp_bytes + caches.complexity_bytes + caches.arena_pool_bytes);
@@ -72,8 +83,8 @@ absl::Status ResolveMemoryCaps(ServerLimits& limits, const CacheSizes& caches) {
         limits.max_server_memory_bytes, fixed));
   }
   if (limits.max_memory_bytes == 0) {
-    limits.max_memory_bytes =
-        std::min(int64_t{4} << 30, left / limits.max_concurrent_searches);
+    limits.max_memory_bytes = std::min(kMaxDerivedSearchMemoryBytes,
+                                       left / limits.max_concurrent_searches);
   }
   if (limits.max_memory_bytes > left) {
     return absl::InvalidArgumentError(absl::StrFormat(

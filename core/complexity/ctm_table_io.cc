@@ -8,10 +8,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <limits>
 #include <memory>
-#include <sstream>
 
 #include "absl/status/status.h"
 #include "absl/strings/charconv.h"
@@ -21,6 +19,7 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
+#include "core/util/read_file.h"
 
 namespace kplan {
 namespace {
@@ -174,15 +173,6 @@ std::string OneLine(absl::string_view s) {
     if (c == '\n' || c == '\r') c = ' ';
   }
   return out;
-}
-
-absl::StatusOr<std::string> ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return absl::NotFoundError(absl::StrCat("cannot open ", path));
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) return absl::DataLossError(absl::StrCat("cannot read ", path));
-  return std::move(ss).str();
 }
 
 // Temporary file next to the target, written and fsynced before the rename,
@@ -591,13 +581,15 @@ absl::StatusOr<CtmTable> ParseCtmTable(absl::string_view contents,
 
 absl::StatusOr<CtmTable> LoadCtmTable(const std::string& path,
                                       int tsv_alphabet) {
-  absl::StatusOr<std::string> contents = ReadFile(path);
+  absl::StatusOr<std::string> contents =
+      ReadFileBounded(path, kMaxInputFileBytes);
   if (!contents.ok()) return contents.status();
   return ParseCtmTable(*contents, CtmTableNameFromPath(path), tsv_alphabet);
 }
 
 absl::StatusOr<CtmCounts> LoadCtmCounts(const std::string& path) {
-  absl::StatusOr<std::string> contents = ReadFile(path);
+  absl::StatusOr<std::string> contents =
+      ReadFileBounded(path, kMaxInputFileBytes);
   if (!contents.ok()) return contents.status();
   return ParseCtmCounts(*contents, path);
 }

@@ -44,6 +44,7 @@ absl::StatusOr<CtmTable> ParseCtmTable(absl::string_view contents,
                                        std::string name, int tsv_alphabet = 0);
 
 // Reads either format (ParseCtmTable); the table is named after the file.
+// The Load functions refuse files above kMaxInputFileBytes (read_file.h).
 absl::StatusOr<CtmTable> LoadCtmTable(const std::string& path,
                                       int tsv_alphabet = 0);
 

@@ -1,7 +1,6 @@
 #include "core/complexity/ctm_table_set.h"
 
 #include <algorithm>
-#include <atomic>
 #include <filesystem>
 #include <system_error>
 #include <thread>
@@ -12,6 +11,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "core/complexity/ctm_table_io.h"
+#include "core/util/parallel_for.h"
 #include "core/util/quote.h"
 
 namespace kplan {
@@ -45,18 +45,9 @@ absl::Status CtmTableSet::AddDirectory(const std::string& dir) {
   for (size_t i = 0; i < paths.size(); ++i) {
     loaded.emplace_back(absl::UnknownError("not loaded"));
   }
-  std::atomic<size_t> next{0};
-  auto work = [&] {
-    for (size_t i; (i = next.fetch_add(1)) < paths.size();) {
-      loaded[i] = LoadCtmTable(paths[i]);
-    }
-  };
-  const size_t threads = std::min<size_t>(
-      paths.size(), std::max(1u, std::thread::hardware_concurrency()));
-  std::vector<std::thread> pool;
-  for (size_t t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
+  ParallelFor(static_cast<int>(std::thread::hardware_concurrency()), 0,
+              paths.size(),
+              [&](int, uint64_t i) { loaded[i] = LoadCtmTable(paths[i]); });
   for (size_t i = 0; i < paths.size(); ++i) {
     if (!loaded[i].ok()) return loaded[i].status();
     if (absl::Status s = Add(

@@ -17,6 +17,7 @@
 #include "core/ctm/machine.h"
 #include "core/ctm/sampler.h"
 #include "core/ctm/tree_enumerator.h"
+#include "core/util/parallel_for.h"
 
 namespace kplan::ctm {
 namespace {
@@ -180,39 +181,6 @@ absl::Status CheckResume(const CtmCounts& c, const BuildOptions& o) {
   }
   return absl::OkStatus();
 }
-
-namespace {
-
-// Runs units [begin, end) on `threads` threads, each unit by body(thread,
-// unit); stops taking units once *stop is set (units taken are finished, so
-// the units done are [begin, returned)). The calling thread polls `poll`
-// until the workers are done.
-template <typename Body, typename Poll>
-uint64_t RunUnits(int threads, uint64_t begin, uint64_t end,
-                  std::atomic<bool>& stop, const Body& body, const Poll& poll,
-                  absl::Duration poll_interval) {
-  std::atomic<uint64_t> next{begin};
-  std::atomic<int> running{threads};
-  auto worker = [&](int t) {
-    while (!stop.load(std::memory_order_relaxed)) {
-      const uint64_t u = next.fetch_add(1);
-      if (u >= end) break;
-      body(t, u);
-    }
-    --running;
-  };
-  std::vector<std::thread> pool;
-  pool.reserve(threads);
-  for (int t = 0; t < threads; ++t) pool.emplace_back(worker, t);
-  while (running.load() > 0) {
-    absl::SleepFor(poll_interval);
-    poll();
-  }
-  for (std::thread& th : pool) th.join();
-  return std::min(next.load(), end);
-}
-
-}  // namespace
 
 absl::StatusOr<BuildResult> BuildCtm(const BuildOptions& options) {
   absl::StatusOr<MachineSpace> space =
@@ -397,8 +365,8 @@ absl::StatusOr<BuildResult> BuildCtm(const BuildOptions& options) {
   while (next_unit < end_unit && !stop.load()) {
     const uint64_t segment_end = std::min(end_unit, next_unit + segment);
     const absl::Time segment_start = absl::Now();
-    next_unit = RunUnits(threads, next_unit, segment_end, stop, body, poll,
-                         poll_interval);
+    next_unit = ParallelForPolling(threads, next_unit, segment_end, stop, body,
+                                   poll, poll_interval);
     fold();
     const absl::Time now = absl::Now();
     // Aim at segments of about 5 s (or the checkpoint interval if shorter).

@@ -1,4 +1,4 @@
 find_package(Threads REQUIRED)
-target_sources(kplan_util PRIVATE quote.cc)
+target_sources(kplan_util PRIVATE pem_file.cc quote.cc read_file.cc)
 target_link_libraries(kplan_util PUBLIC absl::status absl::statusor
-  absl::strings Threads::Threads)
+  absl::strings absl::time Threads::Threads)
