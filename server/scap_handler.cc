@@ -257,13 +257,12 @@ grpc::Status HandleScap(ServerState& state, grpc::ServerContext* context,
       views.push_back(s.get());
       result->add_admissible_sequences(static_cast<int64_t>(s->size()));
     }
-    solution = ScapSolver::SolveHard(m, valid->stage_length, views,
-                                     /*threads=*/1, &budget);
+    solution = ScapSolver::SolveHard(m, valid->stage_length, views, &budget);
     log.Add("constraint", "hard");
   } else {
     solution = ScapSolver::SolveSoft(
         m, valid->stage_length, valid->estimator.table,
-        valid->estimator.bdm->config(), valid->betas, /*threads=*/1, &budget);
+        valid->estimator.bdm->config(), valid->betas, &budget);
     log.Add("constraint", "soft");
   }
   if (!solution.ok()) return Failed(solution.status(), "solving");

@@ -214,12 +214,11 @@ void RunScap(benchmark::State& state, const GridSpec& spec) {
   const uint64_t count = static_cast<uint64_t>(state.range(0));
   const double limit = count == 0 ? std::numeric_limits<double>::infinity()
                                   : classes->LimitForCount(count);
-  const int threads = static_cast<int>(state.range(1));
   auto set = *AdmissibleSet::FromClasses(*classes, limit);
   const AdmissibleSet* sets[] = {&set};
   double v0 = 0;
   for (auto _ : state) {
-    auto sol = *ScapSolver::SolveHard(*m, 12, sets, threads);
+    auto sol = *ScapSolver::SolveHard(*m, 12, sets);
     v0 = sol.Value(0, m->start_state());
   }
   state.counters["set_size"] = static_cast<double>(set.size());
@@ -230,11 +229,11 @@ void RunScap(benchmark::State& state, const GridSpec& spec) {
 void BM_ScapCorner(benchmark::State& state) { RunScap(state, Eval2Corner()); }
 void BM_ScapCenter(benchmark::State& state) { RunScap(state, Eval2Center()); }
 BENCHMARK(BM_ScapCorner)
-    ->ArgsProduct({{5, 1000, 100000, 0}, {1, 2}})
+    ->ArgsProduct({{5, 1000, 100000, 0}})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ScapCenter)
-    ->ArgsProduct({{5, 1000, 100000, 0}, {1, 2}})
+    ->ArgsProduct({{5, 1000, 100000, 0}})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
@@ -246,10 +245,10 @@ void BM_ScapCenterB4(benchmark::State& state) {
   RunScap(state, Eval2Center(GridActions::kFour));
 }
 BENCHMARK(BM_ScapCornerB4)
-    ->ArgsProduct({{4, 1000, 100000, 0}, {1}})
+    ->ArgsProduct({{4, 1000, 100000, 0}})
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ScapCenterB4)
-    ->ArgsProduct({{4, 1000, 100000, 0}, {1}})
+    ->ArgsProduct({{4, 1000, 100000, 0}})
     ->Unit(benchmark::kMillisecond);
 
 // SCAP soft on Evaluation 2 (5 actions): beta = argument / 1000 per stage.

@@ -2,9 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
 #include <limits>
-#include <thread>
 
 #include "absl/status/status.h"
 #include "absl/strings/str_format.h"
@@ -35,24 +33,6 @@ StageRows RowsOf(const Automaton& automaton, int t0, int length) {
     rows.reward[d] = automaton.RewardRow(t0 + d);
   }
   return rows;
-}
-
-// Runs fn(begin, end) over [0, n) split into `threads` contiguous ranges.
-void ParallelFor(int threads, size_t n,
-                 const std::function<void(size_t, size_t)>& fn) {
-  if (threads <= 1 || n < 2) {
-    fn(0, n);
-    return;
-  }
-  std::vector<std::thread> workers;
-  const size_t chunk = (n + threads - 1) / threads;
-  for (int i = 0; i < threads; ++i) {
-    const size_t begin = i * chunk;
-    const size_t end = std::min(n, begin + chunk);
-    if (begin >= end) break;
-    workers.emplace_back([&fn, begin, end] { fn(begin, end); });
-  }
-  for (std::thread& w : workers) w.join();
 }
 
 // Plain DP inside a stage. upper[d * n + x] = U_d(x), the best reward from
@@ -303,16 +283,11 @@ absl::StatusOr<std::vector<const T*>> MatchStages(
   return out;
 }
 
-absl::Status CheckCommon(const Automaton& automaton, int stage_length,
-                         int threads) {
+absl::Status CheckCommon(const Automaton& automaton, int stage_length) {
   if (stage_length < 1 || stage_length > StageClasses::kMaxLength) {
     return absl::InvalidArgumentError(
         absl::StrFormat("stage_length must be in 1..%d, got %d",
                         StageClasses::kMaxLength, stage_length));
-  }
-  if (threads < 1) {
-    return absl::InvalidArgumentError(
-        absl::StrFormat("threads must be >= 1, got %d", threads));
   }
   if (automaton.num_actions() > 15) {
     return absl::InvalidArgumentError(absl::StrFormat(
@@ -326,7 +301,7 @@ absl::Status CheckCommon(const Automaton& automaton, int stage_length,
 
 absl::Status ScapSolver::CheckShape(const Automaton& automaton,
                                     int stage_length) {
-  return CheckCommon(automaton, stage_length, 1);
+  return CheckCommon(automaton, stage_length);
 }
 
 std::vector<int> StageLengths(int steps, int stage_length) {
@@ -353,9 +328,8 @@ absl::Status ChargeSolve(WorkBudget* budget, const Automaton& automaton,
 
 absl::StatusOr<ScapSolution> ScapSolver::SolveHard(
     const Automaton& automaton, int stage_length,
-    absl::Span<const AdmissibleSet* const> sets, int threads,
-    WorkBudget* budget) {
-  if (absl::Status s = CheckCommon(automaton, stage_length, threads); !s.ok()) {
+    absl::Span<const AdmissibleSet* const> sets, WorkBudget* budget) {
+  if (absl::Status s = CheckCommon(automaton, stage_length); !s.ok()) {
     return s;
   }
   const std::vector<int> lengths =
@@ -401,15 +375,11 @@ absl::StatusOr<ScapSolution> ScapSolver::SolveHard(
           !s.ok()) {
         return s;
       }
-      ParallelFor(threads, n, [&](size_t begin, size_t end) {
-        BudgetTicker ticker(budget);
-        TrieScan scan(rows, set, bounds, n, &ticker);
-        for (size_t s = begin; s < end; ++s) {
-          if (!scan.Run(static_cast<StateId>(s), &value[s], &choice[s])) {
-            return;
-          }
-        }
-      });
+      BudgetTicker ticker(budget);
+      TrieScan scan(rows, set, bounds, n, &ticker);
+      for (size_t s = 0; s < n; ++s) {
+        if (!scan.Run(static_cast<StateId>(s), &value[s], &choice[s])) break;
+      }
       if (absl::Status s = CheckBudget(budget); !s.ok()) return s;
     }
   }
@@ -419,8 +389,8 @@ absl::StatusOr<ScapSolution> ScapSolver::SolveHard(
 absl::StatusOr<ScapSolution> ScapSolver::SolveSoft(
     const Automaton& automaton, int stage_length,
     std::shared_ptr<const CtmTable> table, BdmConfig config,
-    absl::Span<const double> betas, int threads, WorkBudget* budget) {
-  if (absl::Status s = CheckCommon(automaton, stage_length, threads); !s.ok()) {
+    absl::Span<const double> betas, WorkBudget* budget) {
+  if (absl::Status s = CheckCommon(automaton, stage_length); !s.ok()) {
     return s;
   }
   if (table == nullptr) return absl::InvalidArgumentError("table is missing");
@@ -465,12 +435,8 @@ absl::StatusOr<ScapSolution> ScapSolver::SolveSoft(
     if (!b.ok()) return b.status();
     bound_of[len] = std::make_unique<CompletionBound>(*std::move(b));
   }
-  std::vector<IncrementalBdm> bdms;
-  for (int i = 0; i < threads; ++i) {
-    absl::StatusOr<IncrementalBdm> bdm = IncrementalBdm::Create(table, config);
-    if (!bdm.ok()) return bdm.status();
-    bdms.push_back(*std::move(bdm));
-  }
+  absl::StatusOr<IncrementalBdm> bdm = IncrementalBdm::Create(table, config);
+  if (!bdm.ok()) return bdm.status();
   const size_t n = static_cast<size_t>(sol.num_states_);
   const int stages = static_cast<int>(lengths.size());
   sol.values_.assign((stages + 1) * n, 0.0);
@@ -497,25 +463,21 @@ absl::StatusOr<ScapSolution> ScapSolver::SolveSoft(
     }
     const double beta = sol.betas_[k];
     const CompletionBound& bound = *bound_of[l];
-    const size_t chunk = (n + threads - 1) / threads;
-    ParallelFor(threads, n, [&](size_t begin, size_t end) {
-      IncrementalBdm& bdm = bdms[begin / chunk];
-      BudgetTicker ticker(budget);
-      SoftScan scan(rows, bounds, bound, bdm, beta, n, &ticker);
-      Symbol symbols[StageClasses::kMaxLength];
-      for (size_t s = begin; s < end; ++s) {
-        for (int d = 0; d < l; ++d) {
-          symbols[d] = static_cast<Symbol>(CodeSymbol(greedy[s], l, d));
-        }
-        const double incumbent =
-            upper[s] - beta * estimator->EstimateUnchecked(
-                                  absl::MakeConstSpan(symbols, l));
-        if (!scan.Run(static_cast<StateId>(s), incumbent, greedy[s], &value[s],
-                      &choice[s])) {
-          return;
-        }
+    BudgetTicker ticker(budget);
+    SoftScan scan(rows, bounds, bound, *bdm, beta, n, &ticker);
+    Symbol symbols[StageClasses::kMaxLength];
+    for (size_t s = 0; s < n; ++s) {
+      for (int d = 0; d < l; ++d) {
+        symbols[d] = static_cast<Symbol>(CodeSymbol(greedy[s], l, d));
       }
-    });
+      const double incumbent =
+          upper[s] -
+          beta * estimator->EstimateUnchecked(absl::MakeConstSpan(symbols, l));
+      if (!scan.Run(static_cast<StateId>(s), incumbent, greedy[s], &value[s],
+                    &choice[s])) {
+        break;
+      }
+    }
     if (absl::Status s = CheckBudget(budget); !s.ok()) return s;
   }
   return sol;

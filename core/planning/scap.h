@@ -23,11 +23,10 @@
 // A stage whose A_k is empty makes V_k = -inf.
 //
 // ScapSolution is immutable after solving; safe to share across threads.
-// The solvers may use `threads` worker threads (states are split between
-// them); the result does not depend on the thread count. Both take an
-// optional WorkBudget: charged the solution's memory before solving, polled
-// by every worker at least every few thousand trie or search nodes, and its
-// stop status returned (no partial solution).
+// The solvers run on the calling thread. Both take an optional WorkBudget:
+// charged the solution's memory before solving, polled at least every few
+// thousand trie or search nodes, and its stop status returned (no partial
+// solution).
 #ifndef KPLAN_CORE_PLANNING_SCAP_H_
 #define KPLAN_CORE_PLANNING_SCAP_H_
 
@@ -100,11 +99,10 @@ class ScapSolver {
 
   // Hard version. sets[k] is A_k for stage k (lengths must match
   // StageLengths(T + 1, stage_length)); a single set is used for every stage
-  // of its length. INVALID_ARGUMENT on mismatched lengths or action counts,
-  // or threads < 1.
+  // of its length. INVALID_ARGUMENT on mismatched lengths or action counts.
   static absl::StatusOr<ScapSolution> SolveHard(
       const Automaton& automaton, int stage_length,
-      absl::Span<const AdmissibleSet* const> sets, int threads = 1,
+      absl::Span<const AdmissibleSet* const> sets,
       WorkBudget* budget = nullptr);
 
   // Soft version with K = BDM under (table, config). betas has one entry
@@ -114,8 +112,7 @@ class ScapSolver {
   static absl::StatusOr<ScapSolution> SolveSoft(
       const Automaton& automaton, int stage_length,
       std::shared_ptr<const CtmTable> table, BdmConfig config,
-      absl::Span<const double> betas, int threads = 1,
-      WorkBudget* budget = nullptr);
+      absl::Span<const double> betas, WorkBudget* budget = nullptr);
 };
 
 }  // namespace kplan

@@ -132,16 +132,15 @@ TEST(BudgetStopTest, ScapSolversStop) {
   auto automaton = MakeGrid(Eval1(12, GridActions::kFour));
   const std::vector<double> betas = {0.5};
   WorkBudget expired(Expired());
-  EXPECT_EQ(
-      ScapSolver::SolveSoft(*automaton, 8, table, config, betas, 1, &expired)
-          .status()
-          .code(),
-      absl::StatusCode::kDeadlineExceeded);
-  // Cancelled from another thread while two workers run.
+  EXPECT_EQ(ScapSolver::SolveSoft(*automaton, 8, table, config, betas, &expired)
+                .status()
+                .code(),
+            absl::StatusCode::kDeadlineExceeded);
+  // Cancelled (the flag another thread would raise).
   std::atomic<bool> cancel{true};
   WorkBudget cancelled(WorkLimits{}, &cancel);
   EXPECT_EQ(
-      ScapSolver::SolveSoft(*automaton, 8, table, config, betas, 2, &cancelled)
+      ScapSolver::SolveSoft(*automaton, 8, table, config, betas, &cancelled)
           .status()
           .code(),
       absl::StatusCode::kCancelled);
@@ -159,12 +158,11 @@ TEST(BudgetStopTest, ScapSolversStop) {
   const AdmissibleSet* views[] = {&*set, &*tail};
   WorkBudget expired3(Expired());
   EXPECT_EQ(
-      ScapSolver::SolveHard(*automaton, 8, views, 1, &expired3).status().code(),
+      ScapSolver::SolveHard(*automaton, 8, views, &expired3).status().code(),
       absl::StatusCode::kDeadlineExceeded);
   WorkBudget tiny(WorkLimits{.max_memory_bytes = 100});
-  EXPECT_EQ(
-      ScapSolver::SolveHard(*automaton, 8, views, 1, &tiny).status().code(),
-      absl::StatusCode::kResourceExhausted);
+  EXPECT_EQ(ScapSolver::SolveHard(*automaton, 8, views, &tiny).status().code(),
+            absl::StatusCode::kResourceExhausted);
 }
 
 TEST(ObjectiveBoundsTest, BetaWhoseProductOverflowsIsRefused) {

@@ -212,14 +212,10 @@ TEST(ScapTest, HardMatchesBruteForce) {
     const AdmissibleSet* sets[] = {&*a3, &*a1};
     auto sol = ScapSolver::SolveHard(*f.automaton, 3, sets);
     ASSERT_TRUE(sol.ok()) << sol.status();
-    auto two = ScapSolver::SolveHard(*f.automaton, 3, sets, 2);
-    ASSERT_TRUE(two.ok());
     const std::vector<double> want =
         BruteForceScap(*f.automaton, est, lengths, limit, 0.0);
     for (int s = 0; s < f.automaton->num_states(); ++s) {
       EXPECT_EQ(sol->Value(0, s), want[s]) << "state " << s << " L " << limit;
-      EXPECT_EQ(two->Value(0, s), sol->Value(0, s));
-      EXPECT_EQ(two->Choice(0, s), sol->Choice(0, s));
       auto plan = sol->Extract(*f.automaton, est, s);
       ASSERT_TRUE(plan.ok()) << plan.status();
       EXPECT_EQ(plan->reward, want[s]);
@@ -238,16 +234,10 @@ TEST(ScapTest, SoftMatchesBruteForce) {
     const double betas[] = {beta};
     auto sol = ScapSolver::SolveSoft(*f.automaton, 3, f.table, f.config, betas);
     ASSERT_TRUE(sol.ok()) << sol.status();
-    auto two =
-        ScapSolver::SolveSoft(*f.automaton, 3, f.table, f.config, betas, 2);
-    ASSERT_TRUE(two.ok()) << two.status();
-    ASSERT_TRUE(sol.ok()) << sol.status();
     const std::vector<double> want =
         BruteForceScap(*f.automaton, est, lengths, kInf, beta);
     for (int s = 0; s < f.automaton->num_states(); ++s) {
       EXPECT_NEAR(sol->Value(0, s), want[s], 1e-9) << "beta " << beta;
-      EXPECT_EQ(two->Value(0, s), sol->Value(0, s));
-      EXPECT_EQ(two->Choice(0, s), sol->Choice(0, s));
       auto plan = sol->Extract(*f.automaton, est, s);
       ASSERT_TRUE(plan.ok());
       EXPECT_NEAR(plan->objective, want[s], 1e-9);
@@ -331,9 +321,6 @@ TEST(ScapTest, EmptyStageAndValidation) {
               HasSubstr("admissible set for stage 2 must have length 1"));
   EXPECT_THAT(ScapSolver::SolveHard(*f.automaton, 0, sets).status().message(),
               HasSubstr("stage_length must be in 1..16, got 0"));
-  EXPECT_THAT(
-      ScapSolver::SolveHard(*f.automaton, 3, sets, 0).status().message(),
-      HasSubstr("threads must be >= 1, got 0"));
 }
 
 }  // namespace
