@@ -20,7 +20,7 @@ absl::StatusOr<std::unique_ptr<Admission>> Admission::Admit(
         "the request's size",
         memory_bytes, capacity));
   }
-  const int64_t built = build != nullptr ? build->bytes() : 0;
+  const int64_t built = build != nullptr ? build->units() : 0;
   std::unique_ptr<Admission> admission(
       new Admission(state, std::max<int64_t>(0, memory_bytes - built), slot,
                     std::move(build)));

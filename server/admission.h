@@ -19,7 +19,6 @@
 #include "absl/status/statusor.h"
 #include "core/budget/work_budget.h"
 #include "grpcpp/grpcpp.h"
-#include "server/search_slots.h"
 #include "server/server_memory.h"
 #include "server/server_state.h"
 
@@ -41,17 +40,17 @@ class Admission {
 
   WorkBudget& budget() { return *budget_; }
   int64_t memory_bytes() const {
-    return memory_.bytes() + (build_ != nullptr ? build_->bytes() : 0);
+    return memory_.units() + (build_ != nullptr ? build_->units() : 0);
   }
 
  private:
   Admission(ServerState& state, int64_t memory_bytes, bool slot,
             std::unique_ptr<ServerMemory::Lease> build)
-      : slot_(slot ? &state.slots : nullptr),
+      : slot_(slot ? &state.slots : nullptr, 1),
         build_(std::move(build)),
         memory_(&state.memory, memory_bytes) {}
 
-  SearchSlots::Lease slot_;
+  Capacity::Lease slot_;
   std::unique_ptr<ServerMemory::Lease> build_;
   ServerMemory::Lease memory_;
   std::unique_ptr<WorkBudget> budget_;

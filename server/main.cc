@@ -15,17 +15,15 @@
 
 #include <atomic>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <mutex>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <utility>
@@ -35,13 +33,13 @@
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
 #include "absl/status/statusor.h"
-#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/string_view.h"
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
 #include "core/complexity/ctm_table_set.h"
+#include "core/util/pem_file.h"
 #include "grpcpp/ext/proto_server_reflection_plugin.h"
 #include "grpcpp/grpcpp.h"
 #include "grpcpp/health_check_service_interface.h"
@@ -49,6 +47,7 @@
 #include "server/metrics.h"
 #include "server/planner_service.h"
 #include "server/server_limits.h"
+#include "server/server_state.h"
 #include "server/table_dirs.h"
 #include "spdlog/sinks/stdout_color_sinks.h"
 #include "spdlog/spdlog.h"
@@ -68,6 +67,10 @@ std::string AbslUnparseFlag(const CtmDirFlag& flag) {
   return flag.dir.value_or("");
 }
 
+// The flags' defaults (server_limits.h, server_state.h).
+constexpr kplan::server::ServerLimits kDefaults = kplan::server::kDefaultLimits;
+constexpr kplan::server::CacheSizes kCaches{};
+
 }  // namespace
 
 ABSL_FLAG(std::string, host, "0.0.0.0", "Address to listen on");
@@ -84,42 +87,52 @@ ABSL_FLAG(std::vector<std::string>, ctm_tables, {},
 ABSL_FLAG(bool, allow_no_tables, false,
           "Start even when no CTM table is found (BDM requests then fail); "
           "without it the server refuses to start");
-ABSL_FLAG(int, max_batch_sequences, 10000,
+ABSL_FLAG(int, max_batch_sequences, kDefaults.max_batch_sequences,
           "Most sequences in one EstimateComplexity request");
-ABSL_FLAG(int, max_sequence_length, 100000, "Longest sequence, in symbols");
-ABSL_FLAG(int, max_message_bytes, 16 << 20, "Largest request message");
-ABSL_FLAG(int64_t, max_automaton_size, int64_t{1} << 26,
-          "Largest |S| * |A| * (T + 1) of a request's automaton");
-ABSL_FLAG(int64_t, max_results, 100000, "Cap on sequences per search");
-ABSL_FLAG(int64_t, max_nodes, int64_t{1} << 30,
+ABSL_FLAG(int, max_sequence_length, kDefaults.max_sequence_length,
+          "Longest sequence, in symbols");
+ABSL_FLAG(int, max_message_bytes, kDefaults.max_message_bytes,
+          "Largest request message");
+ABSL_FLAG(int64_t, max_automaton_size, kDefaults.max_automaton_size,
+          "Largest automaton a request may give: |S| * |A| * layers, one "
+          "layer for a stationary automaton (every grid world), T + 1 "
+          "otherwise");
+ABSL_FLAG(int64_t, max_results, kDefaults.max_results,
+          "Cap on sequences per search");
+ABSL_FLAG(int64_t, max_nodes, kDefaults.max_nodes,
           "Cap on node expansions per search");
-ABSL_FLAG(int64_t, max_memory_bytes, 0,
+ABSL_FLAG(int64_t, max_memory_bytes, kDefaults.max_memory_bytes,
           "Cap on search memory per request, in bytes (0: what is left of "
           "--max_server_memory_bytes after the caches and pool, shared by "
           "--max_concurrent_searches, at most 4 GiB)");
-ABSL_FLAG(int64_t, max_server_memory_bytes, 0,
+ABSL_FLAG(int64_t, max_server_memory_bytes, kDefaults.max_server_memory_bytes,
           "Bound on the whole server: running requests' memory budgets plus "
           "the caches and the chunk pool; a request that does not fit is "
           "refused (0: 3/4 of the cgroup limit or of the machine's memory)");
-ABSL_FLAG(int64_t, max_response_bytes, 16 << 20,
+ABSL_FLAG(int64_t, max_response_bytes, kDefaults.max_response_bytes,
           "Largest response message; a request whose response would be "
           "larger is refused before work starts");
-ABSL_FLAG(int, max_concurrent_searches, 8,
+ABSL_FLAG(int, max_concurrent_searches, kDefaults.max_concurrent_searches,
           "Searches (Cops, Plan, Scap) running at once; more are refused "
           "with RESOURCE_EXHAUSTED");
-ABSL_FLAG(int64_t, dp_cache_bytes, int64_t{256} << 20,
+ABSL_FLAG(int64_t, dp_cache_bytes, static_cast<int64_t>(kCaches.dp_bytes),
           "Bytes of dynamic-programming results kept between requests");
-ABSL_FLAG(int64_t, complexity_cache_bytes, int64_t{512} << 20,
+ABSL_FLAG(int64_t, complexity_cache_bytes,
+          static_cast<int64_t>(kCaches.complexity_bytes),
           "Bytes of stage classes, admissible sets and bounds kept between "
           "requests");
-ABSL_FLAG(int64_t, arena_pool_bytes, int64_t{256} << 20,
+ABSL_FLAG(int64_t, arena_pool_bytes,
+          static_cast<int64_t>(kCaches.arena_pool_bytes),
           "Bytes of freed search-tree memory kept for the next searches, which "
           "then skip page faults (0: none)");
-ABSL_FLAG(int64_t, arena_prefault_bytes, int64_t{256} << 20,
+ABSL_FLAG(int64_t, arena_prefault_bytes,
+          static_cast<int64_t>(kCaches.arena_pool_bytes),
           "Bytes of search-tree memory mapped and faulted in at start-up and "
-          "kept in the pool (at most --arena_pool_bytes), so that the first "
-          "searches do not pay the page faults (0: none)");
-ABSL_FLAG(double, arena_pool_release_seconds, 10.0,
+          "kept in the pool (at most --arena_pool_bytes; default: all of the "
+          "default pool), so that the first searches do not pay the page "
+          "faults (0: none)");
+ABSL_FLAG(double, arena_pool_release_seconds,
+          std::chrono::duration<double>(kCaches.arena_pool_release).count(),
           "Kept search-tree memory that no search used for this long goes back "
           "to the system");
 ABSL_FLAG(double, drain_seconds, 5.0,
@@ -219,35 +232,6 @@ absl::Status CheckMemoryFlags() {
   return absl::OkStatus();
 }
 
-// The text of the PEM file `path` given by --`flag`, which must hold a block
-// "-----BEGIN ...<label>-----" (gRPC would only fail at the first handshake,
-// or refuse the port without saying why).
-absl::StatusOr<std::string> ReadPem(const char* flag, const std::string& path,
-                                    absl::string_view label) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    return absl::NotFoundError(
-        absl::StrCat("--", flag, "=", path,
-                     ": cannot read the file: ", std::strerror(errno)));
-  }
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string pem = text.str();
-  if (!absl::StrContains(pem, "-----BEGIN ") ||
-      !absl::StrContains(pem, absl::StrCat(label, "-----"))) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("--", flag, "=", path, ": not a PEM file with a ", label,
-                     " (-----BEGIN ...", label, "-----)"));
-  }
-  if (absl::StrContains(pem, "ENCRYPTED PRIVATE KEY") ||
-      absl::StrContains(pem, "Proc-Type: 4,ENCRYPTED")) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("--", flag, "=", path,
-                     ": the key is encrypted; give an unencrypted key"));
-  }
-  return pem;
-}
-
 // Cert and key go together; a client CA needs them.
 absl::Status CheckTlsFlags() {
   const bool cert = !absl::GetFlag(FLAGS_tls_cert_file).empty();
@@ -274,17 +258,17 @@ absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> ServerCredentials() {
   grpc::SslServerCredentialsOptions options;
   grpc::SslServerCredentialsOptions::PemKeyCertPair pair;
   absl::StatusOr<std::string> cert =
-      ReadPem("tls_cert_file", cert_file, "CERTIFICATE");
+      kplan::ReadPemFile(cert_file, "CERTIFICATE", "--tls_cert_file");
   if (!cert.ok()) return cert.status();
   absl::StatusOr<std::string> key =
-      ReadPem("tls_key_file", key_file, "PRIVATE KEY");
+      kplan::ReadPemFile(key_file, "PRIVATE KEY", "--tls_key_file");
   if (!key.ok()) return key.status();
   pair.cert_chain = *std::move(cert);
   pair.private_key = *std::move(key);
   options.pem_key_cert_pairs.push_back(std::move(pair));
   if (!client_ca_file.empty()) {
-    absl::StatusOr<std::string> ca =
-        ReadPem("tls_client_ca_file", client_ca_file, "CERTIFICATE");
+    absl::StatusOr<std::string> ca = kplan::ReadPemFile(
+        client_ca_file, "CERTIFICATE", "--tls_client_ca_file");
     if (!ca.ok()) return ca.status();
     options.pem_root_certs = *std::move(ca);
     options.client_certificate_request =
@@ -558,10 +542,13 @@ int main(int argc, char** argv) {
   const auto level = spdlog::level::from_str(absl::GetFlag(FLAGS_log_level));
   spdlog::set_level(level);
   spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%e %^%l%$ %v");
-  // A search's arena is made of 2 MiB chunks. glibc's adaptive threshold
-  // soon keeps such blocks in its per-thread heaps after they are freed, so
-  // an idle server would hold its peak memory; a fixed threshold returns a
-  // finished search's memory at once and keeps RSS equal to live memory.
+  // A search's arena, BDM chain and open list are 2 MiB chunks the
+  // ChunkPool maps itself (and unmaps when idle). The other large blocks of
+  // a request (automaton tables, DP values, sorted classes, response
+  // buffers) come from malloc, and glibc's adaptive threshold soon rises
+  // past them and keeps them in its per-thread heaps after they are freed,
+  // so an idle server would hold its peak; a fixed threshold gives each its
+  // own mapping, returned when freed, and keeps RSS close to live memory.
   if (const int threshold = absl::GetFlag(FLAGS_mmap_threshold_bytes);
       threshold > 0) {
     mallopt(M_MMAP_THRESHOLD, threshold);

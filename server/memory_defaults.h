@@ -16,11 +16,12 @@ namespace kplan::server {
 // can be read.
 int64_t AvailableMemoryBytes();
 
-// Fills the caps left at 0: max_server_memory_bytes = 3/4 of
-// AvailableMemoryBytes() (16 GiB if unknown); max_memory_bytes = what is
-// left after the caches and pool, shared by max_concurrent_searches, at most
-// 4 GiB. INVALID_ARGUMENT naming the flag when the caches and pool do not
-// fit in the bound, or one search's cap does not fit in what is left.
+// Fills the caps left at 0 (their defaults): max_server_memory_bytes = 3/4
+// of AvailableMemoryBytes() (kUnknownMemoryServerBytes if unknown);
+// max_memory_bytes = what is left after the caches and pool, shared by
+// max_concurrent_searches, at most kMaxDerivedSearchMemoryBytes.
+// INVALID_ARGUMENT naming the flag when the caches and pool do not fit in the
+// bound, or one search's cap does not fit in what is left.
 absl::Status ResolveMemoryCaps(ServerLimits& limits, const CacheSizes& caches);
 
 }  // namespace kplan::server

@@ -1,12 +1,17 @@
-// ServerMemory: the server-wide memory bound, as admission control.
+// Capacity: a bound on units held at once (bytes of the server's memory,
+// running searches), as admission control: a Lease that does not fit is
+// refused at once rather than queued, so what is held never exceeds the
+// bound. Thread-safe.
 //
-// --max_server_memory_bytes, less the caches' and the chunk pool's fixed
-// budgets, is what running requests may use. A request reserves its whole
-// memory budget (search memory plus its automaton and DP) before it starts;
-// one that does not fit is refused at once rather than queued, so the sum
-// of running budgets never exceeds the bound. Each request's work is
-// charged against its own reservation (WorkBudget), so none can outgrow it.
-// Thread-safe.
+// ServerMemory is the server-wide memory bound: --max_server_memory_bytes,
+// less the caches' and the chunk pool's fixed budgets, is what running
+// requests may use. A request reserves its whole memory budget (search
+// memory plus its automaton and DP) before it starts; its work is charged
+// against its own reservation (WorkBudget), so none can outgrow it. The
+// search slots (--max_concurrent_searches) are a Capacity of searches, each
+// leasing 1: a request that finds every slot taken is turned away
+// (RESOURCE_EXHAUSTED) instead of queueing behind searches that may run for
+// minutes.
 #ifndef KPLAN_SERVER_SERVER_MEMORY_H_
 #define KPLAN_SERVER_SERVER_MEMORY_H_
 
@@ -15,34 +20,39 @@
 
 namespace kplan::server {
 
-class ServerMemory {
+class Capacity {
  public:
-  explicit ServerMemory(int64_t capacity) : capacity_(capacity) {}
+  explicit Capacity(int64_t capacity) : capacity_(capacity) {}
 
-  // Holds `bytes` while alive; check ok() after construction.
+  // Holds `units` of `capacity` while alive; check ok() after construction.
+  // A null `capacity` bounds nothing: the lease holds nothing and is ok().
   class Lease {
    public:
-    Lease(ServerMemory* memory, int64_t bytes) : memory_(memory) {
-      int64_t used = memory_->used_.load(std::memory_order_relaxed);
-      while (bytes <= memory_->capacity_ - used) {
-        if (memory_->used_.compare_exchange_weak(used, used + bytes)) {
-          bytes_ = bytes;
+    Lease(Capacity* capacity, int64_t units) : capacity_(capacity) {
+      if (capacity_ == nullptr) {
+        ok_ = true;
+        return;
+      }
+      int64_t used = capacity_->used_.load(std::memory_order_relaxed);
+      while (units <= capacity_->capacity_ - used) {
+        if (capacity_->used_.compare_exchange_weak(used, used + units)) {
+          units_ = units;
           ok_ = true;
           return;
         }
       }
     }
     ~Lease() {
-      if (ok_) memory_->used_.fetch_sub(bytes_);
+      if (ok_ && capacity_ != nullptr) capacity_->used_.fetch_sub(units_);
     }
     Lease(const Lease&) = delete;
     Lease& operator=(const Lease&) = delete;
     bool ok() const { return ok_; }
-    int64_t bytes() const { return bytes_; }
+    int64_t units() const { return units_; }
 
    private:
-    ServerMemory* memory_;
-    int64_t bytes_ = 0;
+    Capacity* capacity_;
+    int64_t units_ = 0;
     bool ok_ = false;
   };
 
@@ -53,6 +63,9 @@ class ServerMemory {
   const int64_t capacity_;
   std::atomic<int64_t> used_{0};
 };
+
+// The server's memory, in bytes.
+using ServerMemory = Capacity;
 
 }  // namespace kplan::server
 

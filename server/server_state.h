@@ -19,7 +19,6 @@
 #include "core/planning/stage_classes.h"
 #include "server/metrics.h"
 #include "server/pool_releaser.h"
-#include "server/search_slots.h"
 #include "server/server_limits.h"
 #include "server/server_memory.h"
 #include "server/shared_cache.h"
@@ -76,7 +75,8 @@ struct ServerState {
   SharedCache<AdmissibleSet> admissible_cache;
   // Keyed by table, BDM config and final length.
   SharedCache<CompletionBound> bound_cache;
-  SearchSlots slots;
+  // Searches running at once (--max_concurrent_searches), one unit each.
+  Capacity slots;
   // What running requests may reserve in all.
   ServerMemory memory;
   // Shared by every search's node arena.

@@ -13,6 +13,7 @@
 #include "grpcpp/grpcpp.h"
 #include "kplan/v1/planner.grpc.pb.h"
 #include "server/planner_service.h"
+#include "server/server_limits.h"
 #include "spdlog/spdlog.h"
 #include "support/test_tables.h"
 
@@ -40,6 +41,16 @@ std::shared_ptr<const CtmTable> Alphabet4Table() {
   return std::make_shared<const CtmTable>(*std::move(renamed));
 }
 
+// kplan-server's defaults with fixed memory caps (16 GiB for the server, the
+// most a derived per-search cap can be for a search), so that runs compare
+// across machines and with earlier ones.
+server::ServerLimits BenchLimits() {
+  server::ServerLimits limits;
+  limits.max_server_memory_bytes = server::kUnknownMemoryServerBytes;
+  limits.max_memory_bytes = server::kMaxDerivedSearchMemoryBytes;
+  return limits;
+}
+
 struct LoopbackServer {
   LoopbackServer() {
     spdlog::set_level(spdlog::level::warn);  // no per-request log lines
@@ -48,7 +59,7 @@ struct LoopbackServer {
     (void)tables.Add(table);
     (void)tables.Add(Alphabet4Table());
     service = std::make_unique<server::PlannerService>(
-        &tables, server::ServerLimits(), server::CacheSizes(), &metrics);
+        &tables, BenchLimits(), server::CacheSizes(), &metrics);
     grpc::ServerBuilder builder;
     builder.AddListeningPort("127.0.0.1:0", grpc::InsecureServerCredentials(),
                              &port);
@@ -205,7 +216,7 @@ void BM_CopsInProcess(benchmark::State& state) {
   static auto table = Alphabet4Table();
   auto automaton = std::make_shared<const Automaton>(*MakeGridWorld(
       Eval1(static_cast<int>(state.range(0)), GridActions::kFour)));
-  const int64_t budget = server::ServerLimits().max_memory_bytes;
+  const int64_t budget = BenchLimits().max_memory_bytes;
   int64_t nodes = 0;
   for (auto _ : state) {
     if (state.range(1) != 0) {
