@@ -18,16 +18,6 @@ CtmCounts ToCtmCounts(const OutputCounts& counts, CtmProvenance provenance) {
   return c;
 }
 
-absl::StatusOr<OutputCounts> FromCtmCounts(const CtmCounts& counts) {
-  absl::StatusOr<OutputCounts> out =
-      OutputCounts::Create(counts.alphabet(), counts.max_length());
-  if (!out.ok()) return out.status();
-  out->AddCounts(counts.counts, counts.provenance.samples,
-                 counts.provenance.halting, counts.halting_weight,
-                 counts.too_long_weight);
-  return out;
-}
-
 absl::StatusOr<CtmTable> CountsToTable(const OutputCounts& counts,
                                        std::string name,
                                        CtmProvenance provenance) {

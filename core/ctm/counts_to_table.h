@@ -15,10 +15,6 @@ namespace kplan::ctm {
 // The class counts of `counts` (not per-string counts) with `provenance`.
 CtmCounts ToCtmCounts(const OutputCounts& counts, CtmProvenance provenance);
 
-// An accumulator holding `counts`, to continue a build from them.
-// INVALID_ARGUMENT if the alphabet or length is outside OutputCounts' range.
-absl::StatusOr<OutputCounts> FromCtmCounts(const CtmCounts& counts);
-
 // FAILED_PRECONDITION if nothing halted.
 absl::StatusOr<CtmTable> CountsToTable(const OutputCounts& counts,
                                        std::string name,

@@ -180,7 +180,12 @@ TEST(ExhaustiveTest, RejectsSpacesTooLargeForCounts) {
   o.states = 4;
   o.symbols = 5;
   o.exhaustive = true;
-  EXPECT_FALSE(BuildCtm(o).ok());
+  // 5 + 2 * 4 * 5 = 45 choices for each of the 4 * 5 entries.
+  const absl::StatusOr<BuildResult> built = BuildCtm(o);
+  EXPECT_EQ(built.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(built.status().message(),
+              ::testing::HasSubstr("the (4,5) space has 45^20 machines, too "
+                                   "many to enumerate with 64-bit counts"));
 }
 
 // The non-halting filters change no outcome against plain simulation.
