@@ -11,7 +11,6 @@
 // MakeGridWorld()'s transition table, and the BFS actions, run through that
 // automaton, move at every step and end on the goal.
 #include <cstdint>
-#include <deque>
 #include <string>
 #include <vector>
 
@@ -20,6 +19,7 @@
 #include "core/maps/grid_paths.h"
 #include "core/maps/movingai.h"
 #include "fuzz/fuzz_input.h"
+#include "support/reference_bfs.h"
 
 namespace kplan::fuzz {
 namespace {
@@ -29,27 +29,6 @@ constexpr int64_t kMaxCells = 4096;
 
 constexpr GridActions kActions[] = {GridActions::kFour, GridActions::kFive,
                                     GridActions::kEight, GridActions::kNine};
-
-// The fewest steps from the start to a goal over every action of the
-// automaton's table (stay included, which never shortens a path), or -1.
-int BruteForceMoves(const Automaton& m, StateId start, StateId goal) {
-  std::vector<int> dist(m.num_states(), -1);
-  std::deque<StateId> queue = {start};
-  dist[start] = 0;
-  while (!queue.empty()) {
-    const StateId s = queue.front();
-    queue.pop_front();
-    if (s == goal) return dist[s];
-    for (int a = 0; a < m.num_actions(); ++a) {
-      const StateId t = m.Next(0, s, a);
-      if (dist[t] < 0) {
-        dist[t] = dist[s] + 1;
-        queue.push_back(t);
-      }
-    }
-  }
-  return -1;
-}
 
 void CheckPaths(const GridMap& map, FuzzInput& in) {
   std::vector<bool> blocked(static_cast<size_t>(map.width) * map.height);
@@ -81,7 +60,9 @@ void CheckPaths(const GridMap& map, FuzzInput& in) {
   FUZZ_CHECK_OK(world);
   const StateId start = GridState(spec, spec.start);
   const StateId goal = GridState(spec, spec.goals[0]);
-  const int expected = BruteForceMoves(*world, start, goal);
+  std::vector<bool> is_goal(world->num_states(), false);
+  is_goal[goal] = true;
+  const int expected = testing::ReferenceMoves(*world, start, is_goal);
   if (expected < 0) {
     FUZZ_CHECK(!d.ok() && !path.ok());
     FUZZ_CHECK(d.status().code() == absl::StatusCode::kInvalidArgument);

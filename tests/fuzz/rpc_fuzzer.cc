@@ -23,15 +23,12 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
-#include <limits>
 #include <memory>
 #include <mutex>
-#include <random>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include "core/complexity/ctm_table.h"
 #include "core/complexity/ctm_table_set.h"
 #include "fuzz/fuzz_input.h"
 #include "google/protobuf/stubs/logging.h"
@@ -42,6 +39,7 @@
 #include "server/server_limits.h"
 #include "server/server_state.h"
 #include "spdlog/spdlog.h"
+#include "support/test_tables.h"
 
 namespace kplan::fuzz {
 namespace {
@@ -57,20 +55,18 @@ bool Verbose() {
 
 // Small caps: every search, DP and admissible-set build stays cheap, so a
 // slow or large input points at a missing check rather than honest work.
-server::ServerLimits FuzzLimits() {
-  server::ServerLimits limits;
-  limits.max_batch_sequences = 64;
-  limits.max_sequence_length = 256;
-  limits.max_message_bytes = 1 << 20;
-  limits.max_automaton_size = int64_t{1} << 14;
-  limits.max_results = 50;
-  limits.max_nodes = 20000;
-  limits.max_memory_bytes = int64_t{64} << 20;
-  limits.max_concurrent_searches = 2;
-  limits.max_server_memory_bytes = int64_t{512} << 20;
-  limits.max_response_bytes = int64_t{1} << 20;
-  return limits;
-}
+constexpr server::ServerLimits kFuzzLimits{
+    .max_batch_sequences = 64,
+    .max_sequence_length = 256,
+    .max_message_bytes = 1 << 20,
+    .max_automaton_size = int64_t{1} << 14,
+    .max_results = 50,
+    .max_nodes = 20000,
+    .max_memory_bytes = int64_t{64} << 20,
+    .max_concurrent_searches = 2,
+    .max_server_memory_bytes = int64_t{512} << 20,
+    .max_response_bytes = int64_t{1} << 20,
+};
 
 server::CacheSizes FuzzCaches() {
   server::CacheSizes caches;
@@ -79,34 +75,6 @@ server::CacheSizes FuzzCaches() {
   caches.arena_pool_bytes = size_t{8} << 20;
   caches.arena_pool_release = std::chrono::milliseconds(1000);
   return caches;
-}
-
-// As tests/support/test_tables.h's MakeTestTable, under the given name:
-// values grow with length and vary pseudo-randomly within a length; every
-// `missing_every`-th string is absent.
-std::shared_ptr<const CtmTable> SyntheticTable(const std::string& name,
-                                               int alphabet, int max_length,
-                                               uint32_t seed,
-                                               int missing_every) {
-  auto index = NormalizedIndex::Create(alphabet, max_length);
-  FUZZ_CHECK_OK(index);
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> jitter(0.0, 3.0);
-  std::vector<std::vector<double>> values(max_length);
-  for (int n = 1; n <= max_length; ++n) {
-    values[n - 1].resize(index->Size(n));
-    for (size_t i = 0; i < values[n - 1].size(); ++i) {
-      const bool absent = missing_every > 0 && i > 0 && i % missing_every == 0;
-      values[n - 1][i] = absent ? std::numeric_limits<double>::quiet_NaN()
-                                : 2.5 * n + jitter(rng);
-    }
-  }
-  CtmProvenance provenance;
-  provenance.method = "synthetic";
-  auto table =
-      CtmTable::FromValues(name, alphabet, std::move(values), provenance);
-  FUZZ_CHECK_OK(table);
-  return std::make_shared<const CtmTable>(*std::move(table));
 }
 
 // Forwards every RPC to the PlannerService and counts the handlers still
@@ -198,14 +166,14 @@ class TrackingService final : public v1::Planner::Service {
 // The service, its in-process gRPC server and a stub, built on first use
 // and never destroyed (gRPC's threads run until the process exits).
 struct Fixture {
-  Fixture() : limits(FuzzLimits()) {
+  Fixture() : limits(kFuzzLimits) {
     spdlog::set_level(spdlog::level::off);  // one log line per request
     // Parsing mutated bytes logs every string that is not UTF-8.
     google::protobuf::SetLogHandler(nullptr);
-    FUZZ_CHECK_OK(tables.Add(SyntheticTable("syn-b2", 2, 10, 21, 0)));
-    FUZZ_CHECK_OK(tables.Add(SyntheticTable("syn-b4", 4, 8, 22, 9)));
+    FUZZ_CHECK_OK(tables.Add(testing::MakeTestTable(2, 10, 21, 0, "syn-b2")));
+    FUZZ_CHECK_OK(tables.Add(testing::MakeTestTable(4, 8, 22, 9, "syn-b4")));
     // Covers the 5-, 8- and 9-action grids.
-    FUZZ_CHECK_OK(tables.Add(SyntheticTable("syn-b9", 9, 6, 23, 7)));
+    FUZZ_CHECK_OK(tables.Add(testing::MakeTestTable(9, 6, 23, 7, "syn-b9")));
     service = std::make_unique<server::PlannerService>(&tables, limits,
                                                        FuzzCaches(), &metrics);
     tracking = std::make_unique<TrackingService>(service.get());

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cstdint>
-#include <deque>
 #include <random>
 #include <string>
 #include <utility>
@@ -13,6 +12,7 @@
 #include "core/automaton/grid_world.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "support/reference_bfs.h"
 
 namespace kplan {
 namespace {
@@ -124,28 +124,11 @@ TEST(CornerRuleTest, OpenRoomsAreUnchanged) {
 
 // --- Shortest paths ----------------------------------------------------------
 
-// The test's own breadth-first search over the automaton's transition table
-// (every action, stay included): the fewest steps from the start to a goal,
-// or -1.
+// The fewest steps from the start to a goal, by the tests' own BFS.
 int BruteForceMoves(const Automaton& m, const GridSpec& spec) {
-  std::vector<int> dist(m.num_states(), -1);
   std::vector<bool> goal(m.num_states(), false);
   for (Cell g : spec.goals) goal[GridState(spec, g)] = true;
-  std::deque<StateId> queue = {GridState(spec, spec.start)};
-  dist[queue.front()] = 0;
-  while (!queue.empty()) {
-    const StateId s = queue.front();
-    queue.pop_front();
-    if (goal[s]) return dist[s];
-    for (int a = 0; a < m.num_actions(); ++a) {
-      const StateId t = m.Next(0, s, a);
-      if (dist[t] < 0) {
-        dist[t] = dist[s] + 1;
-        queue.push_back(t);
-      }
-    }
-  }
-  return -1;
+  return testing::ReferenceMoves(m, GridState(spec, spec.start), goal);
 }
 
 // The test's own statement of the move rule, to check the tables with.

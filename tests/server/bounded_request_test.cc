@@ -22,6 +22,7 @@
 #include "core/complexity/bdm.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "support/rooms.h"
 #include "support/sanitized.h"
 #include "test_server.h"
 
@@ -29,20 +30,13 @@ namespace kplan {
 namespace {
 
 using ::testing::HasSubstr;
+using testing::Room;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 v1::Automaton Corner() {
   v1::Automaton a;
   a.mutable_grid()->set_preset(v1::GRID_PRESET_EVAL2_CORNER);
-  a.mutable_grid()->set_actions(v1::GRID_ACTION_SET_FOUR);
-  return a;
-}
-
-v1::Automaton Room(int n) {
-  v1::Automaton a;
-  a.mutable_grid()->set_preset(v1::GRID_PRESET_EVAL1);
-  a.mutable_grid()->set_size(n);
   a.mutable_grid()->set_actions(v1::GRID_ACTION_SET_FOUR);
   return a;
 }

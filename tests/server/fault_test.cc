@@ -22,6 +22,7 @@
 #include "client/rss_probe.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "support/rooms.h"
 #include "support/sanitized.h"
 #include "test_server.h"
 
@@ -29,18 +30,11 @@ namespace kplan {
 namespace {
 
 using ::testing::HasSubstr;
+using testing::Room;
 
 constexpr int64_t kMiB = int64_t{1} << 20;
 
 using testing::kSanitized;
-
-v1::Automaton Room(int n) {
-  v1::Automaton a;
-  a.mutable_grid()->set_preset(v1::GRID_PRESET_EVAL1);
-  a.mutable_grid()->set_size(n);
-  a.mutable_grid()->set_actions(v1::GRID_ACTION_SET_FOUR);
-  return a;
-}
 
 v1::CopsRequest BigCops(int n, int64_t k, int progress_ms) {
   v1::CopsRequest r;

@@ -11,6 +11,7 @@
 #include "absl/strings/str_split.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "support/rooms.h"
 #include "test_server.h"
 
 namespace kplan {
@@ -29,14 +30,6 @@ struct Case {
   grpc::StatusCode code;
   std::vector<std::string> fragments;
 };
-
-v1::Automaton Room5() {
-  v1::Automaton a;
-  a.mutable_grid()->set_preset(v1::GRID_PRESET_EVAL1);
-  a.mutable_grid()->set_size(5);
-  a.mutable_grid()->set_actions(v1::GRID_ACTION_SET_FOUR);
-  return a;
-}
 
 v1::InlineAutomaton Chain() {
   v1::InlineAutomaton m;
@@ -458,7 +451,7 @@ TEST_P(InvalidSpecTest, RejectedWithCodeAndFieldNamed) {
   const Case c = Catalogue()[GetParam()];
   SCOPED_TRACE(c.name);
   v1::CopsRequest cops;
-  *cops.mutable_automaton() = Room5();
+  *cops.mutable_automaton() = testing::Room(5);
   cops.mutable_estimator()->set_table("syn-b4");
   cops.mutable_estimator()->set_block(8);
   v1::PlanRequest plan;

@@ -9,21 +9,14 @@
 #include "client/metrics_scrape.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "support/rooms.h"
 #include "test_server.h"
 
 namespace kplan {
 namespace {
 
 using ::testing::HasSubstr;
-
-v1::Automaton Room(int n,
-                   v1::GridActionSet actions = v1::GRID_ACTION_SET_FOUR) {
-  v1::Automaton a;
-  a.mutable_grid()->set_preset(v1::GRID_PRESET_EVAL1);
-  a.mutable_grid()->set_size(n);
-  a.mutable_grid()->set_actions(actions);
-  return a;
-}
+using testing::Room;
 
 v1::Estimator Bdm(int block = 8) {
   v1::Estimator e;

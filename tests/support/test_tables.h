@@ -17,11 +17,13 @@
 namespace kplan::testing {
 
 // A complete table whose values grow with length and vary pseudo-randomly
-// (seeded) within a length; every `missing_every`-th string is absent.
+// (seeded) within a length; every `missing_every`-th string is absent. Named
+// `name`, or "test-b<alphabet>" when it is empty.
 inline std::shared_ptr<const CtmTable> MakeTestTable(int alphabet,
                                                      int max_length,
                                                      uint32_t seed = 1,
-                                                     int missing_every = 0) {
+                                                     int missing_every = 0,
+                                                     std::string name = "") {
   auto index = NormalizedIndex::Create(alphabet, max_length);
   if (!index.ok()) std::abort();
   std::mt19937 rng(seed);
@@ -37,8 +39,9 @@ inline std::shared_ptr<const CtmTable> MakeTestTable(int alphabet,
   }
   CtmProvenance provenance;
   provenance.method = "synthetic";
-  auto table = CtmTable::FromValues("test-b" + std::to_string(alphabet),
-                                    alphabet, std::move(values), provenance);
+  if (name.empty()) name = "test-b" + std::to_string(alphabet);
+  auto table = CtmTable::FromValues(std::move(name), alphabet,
+                                    std::move(values), provenance);
   if (!table.ok()) std::abort();
   return std::make_shared<const CtmTable>(*std::move(table));
 }
