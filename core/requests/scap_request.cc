@@ -142,12 +142,12 @@ absl::StatusOr<ScapSolution> RunScap(const ScapStages& stages,
     std::vector<const AdmissibleSet*> views;
     views.reserve(sets.size());
     for (const auto& set : sets) views.push_back(set.get());
-    solution = ScapSolver::SolveHard(automaton, stages.stage_length, views,
-                                     /*threads=*/1, &budget);
+    solution =
+        ScapSolver::SolveHard(automaton, stages.stage_length, views, &budget);
   } else {
-    solution = ScapSolver::SolveSoft(automaton, stages.stage_length,
-                                     std::move(table), estimator.config(),
-                                     stages.betas, /*threads=*/1, &budget);
+    solution =
+        ScapSolver::SolveSoft(automaton, stages.stage_length, std::move(table),
+                              estimator.config(), stages.betas, &budget);
   }
   if (!solution.ok()) return Failed(solution.status(), "solving");
   for (int32_t start : starts) {

@@ -1,1 +1,4 @@
-target_sources(kplan_core PRIVATE quote.cc)
+find_package(Threads REQUIRED)
+target_sources(kplan_util PRIVATE pem_file.cc quote.cc read_file.cc)
+target_link_libraries(kplan_util PUBLIC absl::status absl::statusor
+  absl::strings absl::time Threads::Threads)
