@@ -1,7 +1,8 @@
-// Reading a whole file with a bound on its size: the one file reader of the
-// project (tables, maps, specs, scenarios, PEM files, /proc), so that no
-// file named on a command line or found in a folder can make a process
-// allocate without bound, and every failure names the file.
+// Reading a whole file with a bound on its size: every whole-file read of
+// the libraries and binaries (tables, maps, specs, scenarios, sequences, PEM
+// files, /proc) goes through it, so that no file named on a command line or
+// found in a folder makes a process allocate without bound, and every
+// failure names the file.
 //
 // Plain functions; thread-safe.
 #ifndef KPLAN_CORE_UTIL_READ_FILE_H_
