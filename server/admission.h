@@ -28,12 +28,14 @@ namespace kplan::server {
 class Admission {
  public:
   // `memory_bytes`: everything the request may allocate, reserved from
-  // ServerMemory; `work_memory_bytes` (<= memory_bytes): the part charged
-  // through budget() (the rest is held by objects that count their own, a
-  // PlanSearch, or already allocated, the automaton); `max_nodes`: its node
-  // budget (0: none). `slot`: whether it takes a search slot. `build`: what
-  // building the request's automaton reserved (ReserveBuild), part of
-  // memory_bytes: the admission keeps it and reserves only the rest.
+  // ServerMemory; `work_memory_bytes` (<= memory_bytes): the cap of
+  // budget(), which its work (DP, searches, SCAP) is charged to as it grows
+  // (memory_bytes when the request charges its built automaton to it too,
+  // as the searches and Scap do; less when what is already allocated is
+  // left out); `max_nodes`: its node budget (0: none). `slot`: whether it takes
+  // a search slot. `build`: what building the request's automaton reserved
+  // (ReserveBuild), part of memory_bytes: the admission keeps it and reserves
+  // only the rest.
   static absl::StatusOr<std::unique_ptr<Admission>> Admit(
       ServerState& state, grpc::ServerContext* context, int64_t memory_bytes,
       int64_t work_memory_bytes, int64_t max_nodes, bool slot = true,

@@ -61,7 +61,7 @@ absl::StatusOr<ResolvedEstimator> SearchEstimator(const ServerState& state,
 }
 
 // Only the R - beta K search (Plan) reads V_t beyond t = 0.
-bool KeepAllValues(SearchMode mode) { return mode == SearchMode::kPsi; }
+bool KeepAllValues(SearchMode mode) { return TraitsOf(mode).needs_all_values; }
 
 // Everything a Cops or Plan request fixes, checked before it is admitted.
 struct ValidSearch {
@@ -71,8 +71,8 @@ struct ValidSearch {
   ResolvedEstimator estimator;
   SearchOptions options;
   absl::Duration interval;
-  // Reserved at admission: the memory budget (automaton + DP + search).
-  int64_t memory_bytes = 0;
+  // The request's budget (its memory covers automaton + DP + search).
+  WorkLimits limits;
 };
 
 struct SearchFields {
@@ -103,7 +103,7 @@ absl::StatusOr<ValidSearch> ValidateSearch(ServerState& state,
       SearchEstimator(state, *f.estimator, m);
   if (!estimator.ok()) return estimator.status();
   out.estimator = *std::move(estimator);
-  absl::StatusOr<SearchBudget> budget =
+  absl::StatusOr<CheckedBudget> budget =
       ToCoreBudget(*f.budget, state.limits, /*default_results=*/30);
   if (!budget.ok()) return budget.status();
   absl::StatusOr<absl::Duration> interval =
@@ -138,26 +138,25 @@ absl::StatusOr<ValidSearch> ValidateSearch(ServerState& state,
   }
   // The memory budget covers all the request holds: its automaton, the DP
   // and the search (so that the server's caps add up: concurrency x
-  // --max_memory_bytes fits the bound).
+  // --max_memory_bytes fits the bound). Each is charged to the one budget
+  // (RunSearch); refused here if the first two leave no room.
   const int64_t fixed =
       AutomatonBytes(m) + DpSolution::BytesFor(m.num_states(), m.horizon(),
                                                m.num_actions(),
                                                KeepAllValues(f.mode));
-  if (fixed >= budget->max_memory_bytes) {
+  if (fixed >= budget->limits.max_memory_bytes) {
     return absl::InvalidArgumentError(absl::StrFormat(
         "budget.max_memory_bytes = %d (or the server's --max_memory_bytes "
         "when unset) cannot hold this automaton and its dynamic programming "
         "(%d bytes) and a search; raise it or shrink the automaton",
-        budget->max_memory_bytes, fixed));
+        budget->limits.max_memory_bytes, fixed));
   }
   out.options.mode = f.mode;
   out.options.start_state = *start_state;
   out.options.bdm = out.estimator.bdm->config();
   out.options.beta = f.beta;
-  out.options.budget = *budget;
-  out.options.budget.max_memory_bytes = budget->max_memory_bytes - fixed;
-  out.options.budget.deadline = absl::FromChrono(context->deadline());
-  out.memory_bytes = budget->max_memory_bytes;
+  out.options.max_results = budget->max_results;
+  out.limits = budget->limits;
   return out;
 }
 
@@ -209,24 +208,29 @@ grpc::Status RunSearch(ServerState& state, grpc::ServerContext* context,
                        const char* method) {
   const Automaton& m = *valid.automaton.automaton;
   const bool keep_all_values = KeepAllValues(valid.options.mode);
-  absl::StatusOr<std::unique_ptr<Admission>> admission =
-      Admission::Admit(state, context, valid.memory_bytes,
-                       DpSolution::BytesFor(m.num_states(), m.horizon(),
-                                            m.num_actions(), keep_all_values),
-                       valid.options.budget.max_nodes, /*slot=*/true,
-                       std::move(valid.build_memory));
+  // One budget for the whole request: the automaton (built) is charged now,
+  // the DP while it is solved (a cached one is the cache's), the search as
+  // it grows.
+  const int64_t memory_bytes = valid.limits.max_memory_bytes;
+  absl::StatusOr<std::unique_ptr<Admission>> admission = Admission::Admit(
+      state, context, memory_bytes, memory_bytes, valid.limits.max_nodes,
+      /*slot=*/true, std::move(valid.build_memory));
   if (!admission.ok()) return Refused(admission.status());
   // Before the search is built, so the gauge drops only once its memory is
   // freed (a reader of the gauge may then trust the process's RSS).
   ActiveSearch active(state.metrics);
   WorkBudget& budget = (*admission)->budget();
+  if (absl::Status s = budget.Charge(AutomatonBytes(m), "the automaton");
+      !s.ok()) {
+    return ToGrpc(s);
+  }
   SearchCaches caches;
   caches.chunk_pool = state.chunk_pool;
   absl::StatusOr<std::shared_ptr<const DpSolution>> dp =
       CachedDp(state, valid.automaton, keep_all_values, budget);
   if (!dp.ok()) return ToGrpc(dp.status());
   caches.dp = *dp;
-  if (valid.options.mode != SearchMode::kCopsPaper) {
+  if (TraitsOf(valid.options.mode).needs_bound) {
     absl::StatusOr<std::shared_ptr<const CompletionBound>> bound = CachedBound(
         state, valid.estimator,
         static_cast<uint32_t>(valid.automaton.automaton->steps()), budget);
@@ -235,12 +239,12 @@ grpc::Status RunSearch(ServerState& state, grpc::ServerContext* context,
   }
   absl::StatusOr<std::unique_ptr<PlanSearch>> search =
       PlanSearch::Create(valid.automaton.automaton, valid.estimator.table,
-                         valid.options, std::move(caches));
+                         valid.options, std::move(caches), &budget);
   if (!search.ok()) return ToGrpc(search.status());
   log.Add("table", valid.estimator.table->name());
   log.Add("states", valid.automaton.automaton->num_states());
   log.Add("horizon", valid.automaton.automaton->horizon());
-  return StreamSearch(context, **search, valid.interval, valid.automaton,
+  return StreamSearch(**search, valid.interval, valid.automaton,
                       include_action_names, bfs_path, writer, log,
                       state.metrics, method);
 }

@@ -66,7 +66,7 @@ struct ValidScap {
   int stage_length = 0;
   std::vector<int> lengths;
   std::vector<int32_t> starts;
-  SearchBudget budget;
+  WorkLimits budget;  // max_results does not apply
   bool hard = false;
   std::vector<double> limits;  // hard
   AdmissibleMethod method;     // hard
@@ -113,10 +113,10 @@ absl::StatusOr<ValidScap> Validate(ServerState& state,
   }
   out.lengths = StageLengths(m.steps(), out.stage_length);
   const int stages = static_cast<int>(out.lengths.size());
-  absl::StatusOr<SearchBudget> budget =
+  absl::StatusOr<CheckedBudget> budget =
       ToCoreBudget(request.budget(), state.limits, /*default_results=*/1);
   if (!budget.ok()) return budget.status();
-  out.budget = *budget;
+  out.budget = budget->limits;
   if (AutomatonBytes(m) >= out.budget.max_memory_bytes) {
     return absl::InvalidArgumentError(absl::StrFormat(
         "budget.max_memory_bytes = %d (or the server's --max_memory_bytes "
@@ -218,14 +218,18 @@ grpc::Status HandleScap(ServerState& state, grpc::ServerContext* context,
   if (!valid.ok()) return ToGrpc(valid.status());
   const Automaton& m = *valid->automaton.automaton;
   const int stages = static_cast<int>(valid->lengths.size());
-  // The memory budget covers the automaton and all the work.
-  absl::StatusOr<std::unique_ptr<Admission>> admission = Admission::Admit(
-      state, context, valid->budget.max_memory_bytes,
-      valid->budget.max_memory_bytes - AutomatonBytes(m),
-      valid->budget.max_nodes, /*slot=*/true, std::move(valid->build_memory));
+  // The memory budget covers the automaton (charged now) and all the work.
+  absl::StatusOr<std::unique_ptr<Admission>> admission =
+      Admission::Admit(state, context, valid->budget.max_memory_bytes,
+                       valid->budget.max_memory_bytes, valid->budget.max_nodes,
+                       /*slot=*/true, std::move(valid->build_memory));
   if (!admission.ok()) return ToGrpc(admission.status());
   ActiveSearch active(state.metrics);
   WorkBudget& budget = (*admission)->budget();
+  if (absl::Status s = budget.Charge(AutomatonBytes(m), "the automaton");
+      !s.ok()) {
+    return ToGrpc(s);
+  }
 
   auto progress = [&](int k, int64_t admissible) {
     v1::ScapResponse event;

@@ -25,13 +25,13 @@ absl::Status CheckCap(const char* field, int64_t value, int64_t cap,
 
 }  // namespace
 
-absl::StatusOr<SearchBudget> ToCoreBudget(const v1::SearchBudget& proto,
-                                          const ServerLimits& limits,
-                                          int64_t default_results) {
-  SearchBudget budget;
+absl::StatusOr<CheckedBudget> ToCoreBudget(const v1::SearchBudget& proto,
+                                           const ServerLimits& limits,
+                                           int64_t default_results) {
+  CheckedBudget budget;
   budget.max_results = std::min(default_results, limits.max_results);
-  budget.max_nodes = limits.max_nodes;
-  budget.max_memory_bytes = limits.max_memory_bytes;
+  budget.limits.max_nodes = limits.max_nodes;
+  budget.limits.max_memory_bytes = limits.max_memory_bytes;
   if (proto.has_max_results()) {
     if (absl::Status s = CheckCap("max_results", proto.max_results(),
                                   limits.max_results, "max_results");
@@ -46,7 +46,7 @@ absl::StatusOr<SearchBudget> ToCoreBudget(const v1::SearchBudget& proto,
         !s.ok()) {
       return s;
     }
-    budget.max_nodes = proto.max_nodes();
+    budget.limits.max_nodes = proto.max_nodes();
   }
   if (proto.has_max_memory_bytes()) {
     if (absl::Status s = CheckCap("max_memory_bytes", proto.max_memory_bytes(),
@@ -54,7 +54,7 @@ absl::StatusOr<SearchBudget> ToCoreBudget(const v1::SearchBudget& proto,
         !s.ok()) {
       return s;
     }
-    budget.max_memory_bytes = proto.max_memory_bytes();
+    budget.limits.max_memory_bytes = proto.max_memory_bytes();
   }
   return budget;
 }

@@ -11,6 +11,7 @@
 #include "absl/time/time.h"
 #include "core/automaton/automaton.h"
 #include "core/automaton/grid_world.h"
+#include "core/budget/work_budget.h"
 #include "core/planning/search_types.h"
 #include "grpcpp/grpcpp.h"
 #include "kplan/v1/planning.pb.h"
@@ -18,12 +19,20 @@
 
 namespace kplan::server {
 
+// A request's SearchBudget, checked: the limits of the WorkBudget its work
+// runs under (the deadline is the call's, set at admission) and k, a plain
+// search option.
+struct CheckedBudget {
+  WorkLimits limits;
+  int64_t max_results = 0;
+};
+
 // Unset fields take the caps (max_results: `default_results`, at most the
 // cap); values <= 0 or above a cap are INVALID_ARGUMENT naming
 // "budget.<field>".
-absl::StatusOr<SearchBudget> ToCoreBudget(const v1::SearchBudget& proto,
-                                          const ServerLimits& limits,
-                                          int64_t default_results);
+absl::StatusOr<CheckedBudget> ToCoreBudget(const v1::SearchBudget& proto,
+                                           const ServerLimits& limits,
+                                           int64_t default_results);
 
 // Milliseconds between progress events: default 500, at least 10.
 absl::StatusOr<absl::Duration> ProgressInterval(bool has, int32_t ms);

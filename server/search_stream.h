@@ -2,11 +2,10 @@
 //
 // Loops "while the search has not stopped": each Step() expands up to
 // kCheckInterval nodes; a found sequence is written at once; a Progress
-// event goes out every `interval`; client cancellation (or the server
-// cancelling calls at shutdown) cancels the search within
-// kCancelPollInterval. (The sync API's IsCancelled() plucks the call's
-// completion queue, a lock and often a futex: asked at every step it cost
-// a third of a large search's time.) Writes
+// event goes out every `interval`. Client cancellation (or the server
+// cancelling calls at shutdown) stops the search through its WorkBudget,
+// whose poll hook asks the call at most every WorkBudget::kPollInterval (see
+// Admission); a failed write cancels it at once. Writes
 // block while the client is not reading (HTTP/2 flow control), which pauses
 // the search instead of buffering results without bound. Solutions carry
 // action names only when `include_action_names`; the Summary always has
@@ -28,17 +27,13 @@
 
 namespace kplan::server {
 
-inline constexpr absl::Duration kCancelPollInterval = absl::Milliseconds(5);
-
 template <typename Response>
-grpc::Status StreamSearch(grpc::ServerContext* context, PlanSearch& search,
-                          absl::Duration interval,
+grpc::Status StreamSearch(PlanSearch& search, absl::Duration interval,
                           const ResolvedAutomaton& automaton,
                           bool include_action_names, const PlanResult* bfs_path,
                           grpc::ServerWriter<Response>* writer, RequestLog& log,
                           Metrics* metrics, const char* method) {
   absl::Time next_progress = absl::Now() + interval;
-  absl::Time next_cancel_poll = absl::InfinitePast();
   bool client_gone = false;
   int64_t nodes_counted = 0;
   auto count_nodes = [&](int64_t nodes) {
@@ -57,13 +52,7 @@ grpc::Status StreamSearch(grpc::ServerContext* context, PlanSearch& search,
         search.Cancel();
       }
     }
-    // One clock read per step serves both the cancellation poll and the
-    // progress tick.
     const absl::Time now = absl::Now();
-    if (now >= next_cancel_poll) {
-      if (context->IsCancelled()) search.Cancel();
-      next_cancel_poll = now + kCancelPollInterval;
-    }
     if (now >= next_progress) {
       const SearchStats stats = search.stats();
       count_nodes(stats.nodes_expanded);

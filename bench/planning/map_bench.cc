@@ -253,13 +253,13 @@ void RunCops(benchmark::State& state, SearchMode mode, int kind, int size,
           *CompletionBound::Create(table, o.bdm, in.automaton->steps()));
       bound_bytes = static_cast<int64_t>(caches.bound->bytes());
     }
-    o.budget.max_results = kPaths;
-    o.budget.max_nodes = kMaxNodes;
-    o.budget.max_memory_bytes =
-        std::max<int64_t>(kMemoryBudget - dp_bytes - bound_bytes, 1);
-    o.budget.deadline = absl::Now() + kDeadline;
+    o.max_results = kPaths;
+    WorkBudget budget(WorkLimits{.deadline = absl::Now() + kDeadline,
+                                 .max_memory_bytes = std::max<int64_t>(
+                                     kMemoryBudget - dp_bytes - bound_bytes, 1),
+                                 .max_nodes = kMaxNodes});
     absl::StatusOr<std::unique_ptr<PlanSearch>> search =
-        PlanSearch::Create(in.automaton, table, o, caches);
+        PlanSearch::Create(in.automaton, table, o, caches, &budget);
     if (!search.ok()) {
       why = std::string(search.status().message());
       continue;

@@ -95,7 +95,7 @@ void RunSearch(benchmark::State& state, SearchMode mode, int n, double beta = 0,
   SearchOptions o;
   o.mode = mode;
   o.beta = beta;
-  o.budget.max_results = 30;
+  o.max_results = 30;
   SearchCaches caches;
   caches.dp = dp;
   if (mode != SearchMode::kCopsPaper) {

@@ -7,6 +7,7 @@
 
 #include "benchmark/benchmark.h"
 #include "core/automaton/grid_world.h"
+#include "core/budget/work_budget.h"
 #include "core/complexity/ctm_table_io.h"
 #include "core/complexity/ctm_table_set.h"
 #include "core/planning/plan_search.h"
@@ -185,14 +186,14 @@ int64_t RunCopsInProcess(const std::shared_ptr<const Automaton>& automaton,
                          const std::shared_ptr<const CtmTable>& table,
                          int64_t memory_budget) {
   SearchOptions options;
-  options.budget.max_results = 30;
-  options.budget.max_memory_bytes = memory_budget;
+  options.max_results = 30;
+  WorkBudget budget(WorkLimits{.max_memory_bytes = memory_budget});
   // The server's default pool, so both sides reuse warm search memory.
   static auto* pool = new std::shared_ptr<ChunkPool>(
       std::make_shared<ChunkPool>(server::CacheSizes().arena_pool_bytes));
   SearchCaches caches;
   caches.chunk_pool = *pool;
-  auto search = PlanSearch::Create(automaton, table, options, caches);
+  auto search = PlanSearch::Create(automaton, table, options, caches, &budget);
   int64_t found = 0;
   search.value()->Run([&](const PlanResult&) { return ++found < 30; });
   benchmark::DoNotOptimize(found);

@@ -13,26 +13,28 @@
 namespace kplan {
 namespace {
 
-absl::Status CheckBudget(const SearchBudget& budget) {
-  if (budget.max_results < 0) {
+absl::Status ValidateLimits(const SearchOptions& options,
+                            const WorkLimits& limits) {
+  if (options.max_results < 0) {
     return absl::InvalidArgumentError(absl::StrFormat(
-        "max_results must be >= 0, got %d", budget.max_results));
+        "max_results must be >= 0, got %d", options.max_results));
   }
-  if (budget.max_nodes < 0) {
+  if (limits.max_nodes < 0) {
     return absl::InvalidArgumentError(
-        absl::StrFormat("max_nodes must be >= 0, got %d", budget.max_nodes));
+        absl::StrFormat("max_nodes must be >= 0, got %d", limits.max_nodes));
   }
-  if (budget.max_memory_bytes < 0) {
+  if (limits.max_memory_bytes < 0) {
     return absl::InvalidArgumentError(absl::StrFormat(
-        "max_memory_bytes must be >= 0, got %d", budget.max_memory_bytes));
+        "max_memory_bytes must be >= 0, got %d", limits.max_memory_bytes));
   }
   return absl::OkStatus();
 }
 
 // A search's actions are symbols of its table (Create checks), so at most
-// kMaxAlphabet: they fit the 4 bits a SearchNode keeps and a 16-bit mask.
-constexpr int kMaxSearchActions = 16;
-static_assert(kMaxAlphabet <= kMaxSearchActions);
+// kMaxAlphabet: they fit the bits a SearchNode keeps and a 16-bit mask (so
+// a mask of all actions never shifts by 64).
+constexpr int kMaxSearchActions = SearchNode::kActionMask + 1;
+static_assert(kMaxAlphabet <= kMaxSearchActions && kMaxSearchActions <= 16);
 
 // Open entries popped within the next kPrefetchDepth + 1 expansions whose
 // parents are fetched ahead (most pops leave the top bucket in place, so
@@ -63,22 +65,10 @@ size_t CountActions(uint64_t mask) {
 
 }  // namespace
 
-std::string_view SearchModeName(SearchMode mode) {
-  switch (mode) {
-    case SearchMode::kCopsPaper:
-      return "cops_paper";
-    case SearchMode::kCopsExact:
-      return "cops_exact";
-    case SearchMode::kPsi:
-      return "psi";
-  }
-  return "unknown";
-}
-
 absl::StatusOr<std::unique_ptr<PlanSearch>> PlanSearch::Create(
     std::shared_ptr<const Automaton> automaton,
     std::shared_ptr<const CtmTable> table, SearchOptions options,
-    SearchCaches caches) {
+    SearchCaches caches, WorkBudget* budget) {
   if (automaton == nullptr) {
     return absl::InvalidArgumentError("automaton must not be null");
   }
@@ -94,8 +84,13 @@ absl::StatusOr<std::unique_ptr<PlanSearch>> PlanSearch::Create(
   if (absl::Status s = ValidateBdmConfig(options.bdm, *table); !s.ok()) {
     return s;
   }
-  if (absl::Status s = CheckBudget(options.budget); !s.ok()) return s;
-  if (options.mode == SearchMode::kPsi) {
+  if (absl::Status s = ValidateLimits(
+          options, budget != nullptr ? budget->limits() : WorkLimits{});
+      !s.ok()) {
+    return s;
+  }
+  const OrderTraits& traits = TraitsOf(options.mode);
+  if (traits.uses_beta) {
     if (absl::Status s = CheckBeta(
             options.beta,
             MaxComplexityBits(*table, options.bdm, automaton->steps()),
@@ -110,11 +105,17 @@ absl::StatusOr<std::unique_ptr<PlanSearch>> PlanSearch::Create(
     return s;
   }
   std::shared_ptr<const DpSolution>& dp = caches.dp;
+  int64_t dp_charge = 0;
   if (dp == nullptr) {
     absl::StatusOr<DpSolution> solved =
-        DpSolution::Solve(*automaton, options.dp);
+        DpSolution::Solve(*automaton, options.dp, budget);
     if (!solved.ok()) return solved.status();
     dp = std::make_shared<const DpSolution>(*std::move(solved));
+    if (budget != nullptr) {
+      dp_charge = DpSolution::BytesFor(
+          automaton->num_states(), automaton->horizon(),
+          automaton->num_actions(), options.dp.keep_all_values);
+    }
   } else if (dp->horizon() != automaton->horizon() ||
              dp->num_states() != automaton->num_states() ||
              dp->num_actions() != automaton->num_actions()) {
@@ -124,20 +125,25 @@ absl::StatusOr<std::unique_ptr<PlanSearch>> PlanSearch::Create(
         automaton->horizon(), automaton->num_states(), automaton->num_actions(),
         dp->horizon(), dp->num_states(), dp->num_actions()));
   }
-  if (options.mode == SearchMode::kPsi && !dp->has_all_values()) {
-    // The regret of each step reads V_t and V_{t+1} at every t.
-    return absl::InvalidArgumentError(
-        "mode psi (R - beta K) needs the DP's values at every step; solve it "
-        "with DpOptions::keep_all_values = true");
+  if (traits.needs_all_values && !dp->has_all_values()) {
+    if (budget != nullptr) budget->Release(dp_charge);
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "mode %s needs the DP's values at every step; solve it with "
+        "DpOptions::keep_all_values = true",
+        traits.description));
   }
   const uint32_t steps = static_cast<uint32_t>(automaton->steps());
-  if (options.mode != SearchMode::kCopsPaper) {
+  if (traits.needs_bound) {
     if (caches.bound == nullptr) {
       absl::StatusOr<CompletionBound> bound =
           CompletionBound::Create(table, options.bdm, steps);
-      if (!bound.ok()) return bound.status();
+      if (!bound.ok()) {
+        if (budget != nullptr) budget->Release(dp_charge);
+        return bound.status();
+      }
       caches.bound = std::make_shared<const CompletionBound>(*std::move(bound));
     } else if (caches.bound->final_length() != steps) {
+      if (budget != nullptr) budget->Release(dp_charge);
       return absl::InvalidArgumentError(absl::StrFormat(
           "bound must be built for final length horizon + 1 = %d, got %d",
           steps, caches.bound->final_length()));
@@ -145,15 +151,19 @@ absl::StatusOr<std::unique_ptr<PlanSearch>> PlanSearch::Create(
   }
   absl::StatusOr<IncrementalBdm> bdm = IncrementalBdm::Create(
       std::move(table), options.bdm, caches.chunk_pool.get());
-  if (!bdm.ok()) return bdm.status();
-  return std::unique_ptr<PlanSearch>(
-      new PlanSearch(std::move(automaton), std::move(caches), *std::move(bdm),
-                     std::move(options), static_cast<StateId>(start)));
+  if (!bdm.ok()) {
+    if (budget != nullptr) budget->Release(dp_charge);
+    return bdm.status();
+  }
+  return std::unique_ptr<PlanSearch>(new PlanSearch(
+      std::move(automaton), std::move(caches), *std::move(bdm),
+      std::move(options), static_cast<StateId>(start), budget, dp_charge));
 }
 
 PlanSearch::PlanSearch(std::shared_ptr<const Automaton> automaton,
                        SearchCaches caches, IncrementalBdm bdm,
-                       SearchOptions options, StateId start)
+                       SearchOptions options, StateId start, WorkBudget* budget,
+                       int64_t dp_charge)
     : chunk_pool_(std::move(caches.chunk_pool)),
       automaton_(std::move(automaton)),
       dp_(std::move(caches.dp)),
@@ -162,23 +172,34 @@ PlanSearch::PlanSearch(std::shared_ptr<const Automaton> automaton,
       options_(std::move(options)),
       start_(start),
       steps_(static_cast<uint32_t>(automaton_->steps())),
-      all_actions_(automaton_->num_actions() >= 64
-                       ? ~uint64_t{0}
-                       : (uint64_t{1} << automaton_->num_actions()) - 1),
-      beta_(options_.mode == SearchMode::kPsi ? options_.beta : 0.0),
-      nodes_(options_.mode == SearchMode::kPsi, chunk_pool_.get()),
+      beta_(TraitsOf(options_.mode).uses_beta ? options_.beta : 0.0),
+      order_inputs_{automaton_.get(),
+                    dp_.get(),
+                    &bdm_,
+                    bound_.get(),
+                    beta_,
+                    (uint64_t{1} << automaton_->num_actions()) - 1},
+      budget_(budget != nullptr ? budget : &own_budget_),
+      max_nodes_(budget_->limits().max_nodes),
+      dp_charge_(dp_charge),
+      nodes_(TraitsOf(options_.mode).node_value, chunk_pool_.get()),
       open_(chunk_pool_.get()),
       start_time_(absl::Now()) {
+  // The arena's first chunk is charged by the first expansion: reserved_ is
+  // false until then.
   nodes_.Grow();
-  open_.Push(0.0, ChildEntry(SearchNode::kNoParent, start_ << 4));
+  open_.Push(0.0, ChildEntry(SearchNode::kNoParent,
+                             SearchNode::StateAction(start_, 0)));
   generated_ = 1;
 }
+
+PlanSearch::~PlanSearch() { budget_->Release(charged_ + dp_charge_); }
 
 size_t PlanSearch::bytes_per_node() const {
   // A node waits as an open entry (most of them in a far bin; 8.5 bytes in
   // a bucket) or, once expanded, is an arena node: never both at once.
   return std::max(sizeof(SearchNode) +
-                      (options_.mode == SearchMode::kPsi ? sizeof(double) : 0),
+                      (TraitsOf(options_.mode).node_value ? sizeof(double) : 0),
                   OpenList::kFarEntryBytes);
 }
 
@@ -198,61 +219,71 @@ SearchStats PlanSearch::stats() const {
 }
 
 bool PlanSearch::CheckLimits() {
-  if (cancelled_.load(std::memory_order_relaxed) ||
-      (options_.budget.cancel != nullptr &&
-       options_.budget.cancel->load(std::memory_order_relaxed))) {
+  if (cancelled_.load(std::memory_order_relaxed)) {
     Stop(StopReason::kCancelled);
     return false;
   }
-  if (options_.budget.deadline != absl::InfiniteFuture() &&
-      absl::Now() >= options_.budget.deadline) {
-    Stop(StopReason::kDeadline);
+  // Steps that hand out a sequence may expand a single node: the budget is
+  // polled by expansions, not by calls.
+  if (expanded_ < next_check_) return true;
+  next_check_ = expanded_ + kCheckInterval;
+  if (absl::Status s = budget_->Check(); !s.ok()) {
+    Stop(StopReasonOf(s));
     return false;
   }
   return true;
 }
 
 bool PlanSearch::ChargeAndReserve(size_t extra) {
-  const int64_t budget = options_.budget.max_memory_bytes;
   // The expanded node joins the arena; it and each child complete at most
   // one block (a child when its priority is computed, again when it is
   // expanded), and each child is an open entry.
   const bool grow_nodes = !nodes_.HasRoom(1);
   const bool grow_chain = !bdm_.HasRoom(extra + 1);
-  if (budget > 0) {
+  if (budget_ != &own_budget_) {
     // Charge what this expansion may add in advance so the budget holds.
-    const size_t projected =
+    const int64_t projected = static_cast<int64_t>(
         MemoryBytes() + (grow_nodes ? nodes_.chunk_bytes() : 0) +
         (grow_chain ? IncrementalBdm::kChainGrowthBytes : 0) +
-        open_.growth_bound(extra);
-    if (static_cast<int64_t>(projected) > budget) return false;
+        open_.growth_bound(extra));
+    if (projected > charged_) {
+      if (absl::Status s = budget_->Charge(projected - charged_, "the search");
+          !s.ok()) {
+        Stop(StopReasonOf(s));
+        return false;
+      }
+      charged_ = projected;
+    }
   }
-  charged_ = (!grow_nodes || nodes_.Grow()) &&
-             (!grow_chain || bdm_.ReserveBlocks(extra + 1)) &&
-             open_.Reserve(extra);
-  return charged_;
-}
-
-double PlanSearch::ChildRegret(uint32_t parent, StateId s, int t, int a,
-                               StateId next) {
-  const double lost =
-      std::max(0.0, dp_->Value(t, s) - automaton_->Reward(t, s, a) -
-                        dp_->Value(t + 1, next));
-  return nodes_.payload(parent) + lost;
+  reserved_ = (!grow_nodes || nodes_.Grow()) &&
+              (!grow_chain || bdm_.ReserveBlocks(extra + 1)) &&
+              open_.Reserve(extra);
+  if (!reserved_) Stop(StopReason::kMemoryLimit);  // out of memory or indices
+  return reserved_;
 }
 
 void PlanSearch::Emit(uint32_t id) {
-  const SearchNode leaf = nodes_[id];
+  const SearchNode& leaf = nodes_[id];
   PlanResult& r = solution_;
   r.rank = ++results_;
-  r.actions.assign(steps_, 0);
+  // The path from the parent links: node t holds s_t and a_{t-1}.
+  r.actions.resize(steps_);
+  r.states.resize(size_t{steps_} + 1);
   uint32_t i = id;
   for (uint32_t t = steps_; t > 0; --t) {
-    r.actions[t - 1] = nodes_[i].action();
-    i = nodes_[i].parent;
+    const SearchNode& node = nodes_[i];
+    r.states[t] = node.state();
+    r.actions[t - 1] = node.action();
+    i = node.parent;
   }
-  absl::StatusOr<double> reward = automaton_->Run(start_, r.actions, &r.states);
-  r.reward = reward.ok() ? *reward : 0.0;
+  r.states[0] = nodes_[i].state();
+  // Summed forward, as Automaton::Run does.
+  double reward = 0;
+  for (uint32_t t = 0; t < steps_; ++t) {
+    reward += automaton_->Reward(static_cast<int>(t), r.states[t],
+                                 static_cast<ActionId>(r.actions[t]));
+  }
+  r.reward = reward;
   r.complexity = bdm_.Cost(leaf.prefix);
   r.objective = r.reward - beta_ * r.complexity;
   r.nodes_expanded = expanded_;
@@ -260,10 +291,17 @@ void PlanSearch::Emit(uint32_t id) {
 }
 
 PlanSearch::StepStatus PlanSearch::Step() {
+  return WithSearchOrder(options_.mode, [this](auto order) {
+    return StepWith<typename decltype(order)::type>();
+  });
+}
+
+template <typename Order>
+PlanSearch::StepStatus PlanSearch::StepWith() {
   if (stop_reason_ != StopReason::kNone) return StepStatus::kStopped;
   if (!CheckLimits()) return StepStatus::kStopped;
-  const SearchMode mode = options_.mode;
-  const int64_t max_nodes = options_.budget.max_nodes;
+  const Order order(order_inputs_);
+  const int64_t max_nodes = max_nodes_;
   const int m = automaton_->num_actions();
   for (int iteration = 0; iteration < kCheckInterval; ++iteration) {
     if (open_.empty()) {
@@ -283,16 +321,11 @@ PlanSearch::StepStatus PlanSearch::Step() {
     // only now, so children never expanded take no arena node.
     const SearchNode* from = root ? nullptr : &nodes_[parent];
     const uint32_t t = root ? 0 : from->prefix.length + 1;
-    const StateId s = state_action >> 4;
+    const StateId s = SearchNode::StateOf(state_action);
     const int ti = static_cast<int>(t);
     const bool terminal = t == steps_;
-    const uint64_t mask = terminal                   ? 0
-                          : mode == SearchMode::kPsi ? all_actions_
-                                                     : dp_->OptimalMask(ti, s);
-    if (!Reserve(CountActions(mask))) {
-      Stop(StopReason::kMemoryLimit);
-      return StepStatus::kStopped;
-    }
+    const uint64_t mask = terminal ? 0 : order.Actions(ti, s);
+    if (!Reserve(CountActions(mask))) return StepStatus::kStopped;
     open_.Pop();
     // Most pops leave the top bucket in place (94 % on eval1(60)), so the
     // next entries are known now: their parents are fetched while this one
@@ -320,25 +353,27 @@ PlanSearch::StepStatus PlanSearch::Step() {
     node.parent = parent;
     node.state_action = state_action;
     if (!root) {
-      const int a = static_cast<int>(state_action & 0xF);
+      const int a = SearchNode::ActionOf(state_action);
       bdm_.ExtendInPlace(node.prefix, static_cast<Symbol>(a));
-      if (mode == SearchMode::kPsi) {
+      if constexpr (Order::kTraits.node_value) {
         // The same sum, in the same order, as the priority it was pushed with.
-        nodes_.payload(id) = ChildRegret(parent, from->state(), ti - 1, a, s);
+        nodes_.payload(id) = order.ChildValue(nodes_.payload(parent), ti - 1,
+                                              from->state(), a, s);
       }
-    } else if (mode == SearchMode::kPsi) {
+    } else if constexpr (Order::kTraits.node_value) {
       nodes_.payload(id) = 0.0;
     }
     if (terminal) {
       Emit(id);
-      if (options_.budget.max_results > 0 &&
-          results_ >= options_.budget.max_results) {
+      if (options_.max_results > 0 && results_ >= options_.max_results) {
         Stop(StopReason::kFoundK);
       }
       return StepStatus::kSolution;
     }
     const bool child_terminal = t + 1 == steps_;
     const StateId* next_row = automaton_->NextRow(ti) + size_t{s} * m;
+    double value = 0;
+    if constexpr (Order::kTraits.node_value) value = nodes_.payload(id);
     // Children are scored first and pushed after, so that the open list's
     // lookups for all of them are in flight at once.
     double child_priority[kMaxSearchActions];
@@ -349,23 +384,16 @@ PlanSearch::StepStatus PlanSearch::Step() {
     for (int a = m - 1; a >= 0; --a) {
       if (!((mask >> a) & 1)) continue;
       const StateId next = next_row[a];
-      double p;
-      if (mode == SearchMode::kCopsPaper) {
-        p = bdm_.ExtensionCost(node.prefix, static_cast<Symbol>(a));
-      } else {
-        BdmPrefix child = node.prefix;
-        bdm_.ExtendInPlace(child, static_cast<Symbol>(a));
-        double bound =
-            child_terminal ? bdm_.Cost(child) : bound_->Bound(bdm_, child);
-        if (mode == SearchMode::kPsi) {
-          bound = ChildRegret(id, s, ti, a, next) + beta_ * bound;
-        }
-        p = std::max(bound, priority);
+      double child_value = 0;
+      if constexpr (Order::kTraits.node_value) {
+        child_value = order.ChildValue(value, ti, s, a, next);
       }
+      const double p =
+          order.Priority(node.prefix, a, child_terminal, priority, child_value);
       open_.Prefetch(p);
       child_priority[children] = p;
       child_entries[children++] =
-          ChildEntry(id, (next << 4) | static_cast<uint32_t>(a));
+          ChildEntry(id, SearchNode::StateAction(next, a));
     }
     generated_ += children;
     for (int c = 0; c < children; ++c) {

@@ -11,10 +11,12 @@
 //  * kPsi: every action; priority = reward lost so far
 //    (V_0(s_0) - R_{0:t-1} - V_t(s_t) >= 0) + beta * the same bound, so
 //    sequences come out in non-increasing Psi = R - beta * BDM.
+// Each mode's priority is a class in search_order.h; Step() is compiled once
+// per order.
 //
 // The search is a Fast-Downward-style engine: Step() advances by at most
 // kCheckInterval expansions and returns whether a sequence was found or the
-// search stopped, so a driver can stream results, enforce budgets and cancel.
+// search stopped, so a driver can stream results and cancel.
 // A generated child is only an open-list entry (its parent's index, its
 // state and action: 17.1 bytes in a far bin, 8.5 in a bucket); its priority
 // is computed then from a copy of the parent's BDM prefix, and the node is
@@ -27,16 +29,22 @@
 // is OpenList's: the child generated last first, and siblings in increasing
 // action order (depth-first, lexicographic among ties).
 //
-// Memory budget: before every expansion that may need memory the search
-// charges the arena (plus a new chunk if one is needed) and twice the open
-// list and BDM chain (room for their geometric growth); it stops with
-// kMemoryLimit rather than exceed max_memory_bytes. An expansion for which
-// every container already has room (most of them) adds no bytes and is not
-// charged.
+// Budget: the search runs under a WorkBudget (its request's; none given: an
+// unlimited one of its own). It polls WorkBudget::Check() at least every
+// kCheckInterval expansions (deadline, cancellation, the budget's poll
+// hook), stops after limits().max_nodes expansions, and charges the budget
+// for its memory before it grows: before an expansion for which a container
+// lacks room it charges what the expansion may add at most (a new arena
+// chunk, a new chain chunk, OpenList::growth_bound of the children), so the
+// bytes charged never fall below what the search holds; it stops with
+// kMemoryLimit rather than exceed the budget. An expansion for which every
+// container already has room (most of them) adds no bytes and charges
+// nothing. What it charged (and the DP it solved itself, if any) is
+// released when it is destroyed.
 //
 // Thread-safety: a PlanSearch is used by one thread at a time, except
-// Cancel(), which any thread may call at any time; the search stops within
-// kCheckInterval expansions (well under 10 ms) with StopReason::kCancelled.
+// Cancel(), which any thread may call at any time; the search stops at its
+// next Step() with StopReason::kCancelled.
 #ifndef KPLAN_CORE_PLANNING_PLAN_SEARCH_H_
 #define KPLAN_CORE_PLANNING_PLAN_SEARCH_H_
 
@@ -51,6 +59,7 @@
 #include "absl/status/statusor.h"
 #include "absl/time/time.h"
 #include "core/automaton/automaton.h"
+#include "core/budget/work_budget.h"
 #include "core/complexity/bdm.h"
 #include "core/complexity/ctm_table.h"
 #include "core/complexity/incremental_bdm.h"
@@ -59,21 +68,18 @@
 #include "core/planning/dynamic_programming.h"
 #include "core/planning/node_arena.h"
 #include "core/planning/open_list.h"
+#include "core/planning/search_order.h"
 #include "core/planning/search_types.h"
 
 namespace kplan {
-
-enum class SearchMode { kCopsPaper, kCopsExact, kPsi };
-
-std::string_view SearchModeName(SearchMode mode);
 
 struct SearchOptions {
   SearchMode mode = SearchMode::kCopsPaper;
   int64_t start_state = -1;  // -1: the automaton's start state
   BdmConfig bdm;             // recursive, block 12, min length 2
   double beta = 0;           // kPsi only; must be finite and >= 0
-  SearchBudget budget;
-  DpOptions dp;  // used when no DpSolution is given
+  int64_t max_results = 30;  // k: stop after k sequences; 0 = no limit
+  DpOptions dp;              // used when no DpSolution is given
 };
 
 // Precomputed objects a caller (the server) may share between searches; null
@@ -90,13 +96,19 @@ class PlanSearch {
  public:
   enum class StepStatus { kInProgress, kSolution, kStopped };
 
-  // INVALID_ARGUMENT for: an invalid BDM config, a table whose alphabet is
-  // smaller than the number of actions, a bad start state or beta, negative
-  // budgets, or cached objects of another shape.
+  // `budget` (null: unlimited) must outlive the search; a DP solved here
+  // is charged to it. INVALID_ARGUMENT for: an invalid BDM config, a table
+  // whose alphabet is smaller than the number of actions, a bad start state
+  // or beta, a negative max_results or max_nodes, or cached objects of
+  // another shape; the budget's status if solving the DP stops on it.
   static absl::StatusOr<std::unique_ptr<PlanSearch>> Create(
       std::shared_ptr<const Automaton> automaton,
       std::shared_ptr<const CtmTable> table, SearchOptions options,
-      SearchCaches caches = {});
+      SearchCaches caches = {}, WorkBudget* budget = nullptr);
+
+  ~PlanSearch();
+  PlanSearch(const PlanSearch&) = delete;
+  PlanSearch& operator=(const PlanSearch&) = delete;
 
   // Expands up to kCheckInterval nodes. kSolution: solution() holds the next
   // sequence. kStopped: stop_reason() says why; further calls return
@@ -124,15 +136,20 @@ class PlanSearch {
 
  private:
   PlanSearch(std::shared_ptr<const Automaton> automaton, SearchCaches caches,
-             IncrementalBdm bdm, SearchOptions options, StateId start);
+             IncrementalBdm bdm, SearchOptions options, StateId start,
+             WorkBudget* budget, int64_t dp_charge);
 
+  // Step() under the mode's order (search_order.h).
+  template <typename Order>
+  StepStatus StepWith();
   void Stop(StopReason reason) { stop_reason_ = reason; }
+  // False (and stopped) if the search must stop before its next expansion.
   bool CheckLimits();
-  // False if `extra` more nodes do not fit in the memory budget. Inline for
-  // the common case, in which every container has room and nothing is
-  // charged.
+  // False (and stopped) if room for an expansion with `extra` children does
+  // not fit in the budget. Inline for the common case, in which every
+  // container has room and nothing is charged.
   bool Reserve(size_t extra) {
-    if (charged_ && nodes_.HasRoom(1) && bdm_.HasRoom(extra + 1) &&
+    if (reserved_ && nodes_.HasRoom(1) && bdm_.HasRoom(extra + 1) &&
         open_.HasRoom(extra)) {
       return true;
     }
@@ -141,9 +158,6 @@ class PlanSearch {
   bool ChargeAndReserve(size_t extra);
   size_t MemoryBytes() const;
   void Emit(uint32_t node);
-  // kPsi: reward lost up to the child reached by action a from state s at
-  // stage t, whose parent is the arena node `parent`.
-  double ChildRegret(uint32_t parent, StateId s, int t, int a, StateId next);
 
   // Declared first: outlives the chain in bdm_ and nodes_, whose blocks it
   // takes back.
@@ -155,8 +169,13 @@ class PlanSearch {
   SearchOptions options_;
   StateId start_;
   uint32_t steps_;  // T + 1
-  uint64_t all_actions_;
   double beta_;
+  OrderInputs order_inputs_;
+  // The budget given, or own_budget_ (unlimited, charged nothing).
+  WorkBudget own_budget_;
+  WorkBudget* const budget_;
+  const int64_t max_nodes_;  // budget_->limits().max_nodes
+  const int64_t dp_charge_;  // what solving the DP here charged budget_
 
   NodeArena nodes_;  // kPsi: payload = reward lost so far
   OpenList open_;
@@ -166,10 +185,14 @@ class PlanSearch {
   int64_t expanded_ = 0;
   int64_t generated_ = 0;  // open entries ever pushed
   int64_t results_ = 0;
+  // expanded_ at which CheckLimits() next polls the budget.
+  int64_t next_check_ = 0;
+  // Charged to budget_ for the containers: at least MemoryBytes().
+  int64_t charged_ = 0;
   StopReason stop_reason_ = StopReason::kNone;
   // Whether a ChargeAndReserve() charged and reserved in full: from then on
   // the memory is within the budget until something has to grow.
-  bool charged_ = false;
+  bool reserved_ = false;
   std::atomic<bool> cancelled_{false};
 };
 

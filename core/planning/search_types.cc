@@ -22,4 +22,10 @@ std::string_view StopReasonName(StopReason reason) {
   return "unknown";
 }
 
+StopReason StopReasonOf(const absl::Status& status) {
+  if (absl::IsDeadlineExceeded(status)) return StopReason::kDeadline;
+  if (absl::IsResourceExhausted(status)) return StopReason::kMemoryLimit;
+  return StopReason::kCancelled;
+}
+
 }  // namespace kplan

@@ -1,17 +1,17 @@
 // Vocabulary shared by the plan searches (COPS paper and exact modes, the
-// exact R - beta*K solver): budgets, why a search stopped, and the result
-// handed out for every sequence found.
+// exact R - beta*K solver): why a search stopped, and the result handed out
+// for every sequence found. The limits a search runs under are its
+// request's WorkBudget (core/budget/work_budget.h).
 //
-// Plain values; thread-compatible. SearchBudget::cancel points to a flag the
-// caller owns and may set from any thread.
+// Plain values; thread-compatible.
 #ifndef KPLAN_CORE_PLANNING_SEARCH_TYPES_H_
 #define KPLAN_CORE_PLANNING_SEARCH_TYPES_H_
 
-#include <atomic>
 #include <cstdint>
 #include <string_view>
 #include <vector>
 
+#include "absl/status/status.h"
 #include "absl/time/time.h"
 #include "core/automaton/automaton.h"
 
@@ -22,23 +22,19 @@ enum class StopReason {
   kFoundK,       // max_results sequences were handed out
   kExhausted,    // every candidate sequence was handed out
   kNodeLimit,    // max_nodes nodes were expanded
-  kMemoryLimit,  // the search would exceed max_memory_bytes
+  kMemoryLimit,  // the search would exceed the budget's memory
   kDeadline,     // the deadline passed
-  kCancelled,    // the cancel flag was set or Cancel() was called
+  kCancelled,    // the budget was cancelled or Cancel() was called
 };
 
 std::string_view StopReasonName(StopReason reason);
 
-struct SearchBudget {
-  int64_t max_results = 30;      // k; 0 = no limit
-  int64_t max_nodes = 0;         // node expansions; 0 = no limit
-  int64_t max_memory_bytes = 0;  // arena + open list + BDM chain; 0 = none
-  absl::Time deadline = absl::InfiniteFuture();
-  // Polled at least every kCheckInterval expansions (well under 10 ms).
-  const std::atomic<bool>* cancel = nullptr;
-};
+// Why a search stops when its WorkBudget says `status` (not OK):
+// DEADLINE_EXCEEDED is kDeadline, RESOURCE_EXHAUSTED (a charge beyond the
+// memory budget) kMemoryLimit, anything else kCancelled.
+StopReason StopReasonOf(const absl::Status& status);
 
-// How often (in node expansions) a search polls the cancel flag and clock.
+// How often (in node expansions) a search polls its WorkBudget at least.
 inline constexpr int kCheckInterval = 1024;
 
 // One sequence as handed out by a search.

@@ -27,6 +27,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "core/automaton/automaton.h"
+#include "core/budget/work_budget.h"
 #include "core/complexity/bdm.h"
 #include "core/planning/brute_force.h"
 #include "core/planning/dynamic_programming.h"
@@ -161,16 +162,18 @@ void Search(FuzzInput& in, const std::shared_ptr<const Automaton>& m,
   const double betas[] = {0, 0.25, 1, 4, -1, NAN};
   options.beta = betas[in.Byte() % 6];
   options.start_state = in.Range(-2, m->num_states());
-  options.budget.max_results = in.Range(0, 20);
-  options.budget.max_nodes = in.Range(1, 1000);
+  options.max_results = in.Range(0, 20);
+  WorkLimits limits;
+  limits.max_nodes = in.Range(1, 1000);
   // A tight memory budget now and then, to reach kMemoryLimit.
-  options.budget.max_memory_bytes = in.Bool() ? 0 : in.Range(0, 1 << 12) * 64;
+  limits.max_memory_bytes = in.Bool() ? 0 : in.Range(0, 1 << 12) * 64;
+  WorkBudget budget(limits);
   options.dp.tolerance = tolerance;
 
   SearchCaches caches;
   caches.dp = std::make_shared<const DpSolution>(dp);
   absl::StatusOr<std::unique_ptr<PlanSearch>> search =
-      PlanSearch::Create(m, table, options, caches);
+      PlanSearch::Create(m, table, options, caches, &budget);
   if (!search.ok()) {
     FUZZ_CHECK(search.status().code() == absl::StatusCode::kInvalidArgument);
     return;
@@ -213,9 +216,8 @@ void Search(FuzzInput& in, const std::shared_ptr<const Automaton>& m,
     return true;
   });
   FUZZ_CHECK(stop != StopReason::kNone);
-  if (options.budget.max_results > 0) {
-    FUZZ_CHECK(static_cast<int64_t>(found.size()) <=
-               options.budget.max_results);
+  if (options.max_results > 0) {
+    FUZZ_CHECK(static_cast<int64_t>(found.size()) <= options.max_results);
   }
 
   // The brute-force optimum of tiny instances.

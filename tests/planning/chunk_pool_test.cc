@@ -92,7 +92,7 @@ TEST(ChunkPoolTest, SearchesWithAPoolFindTheSameAndGiveTheirChunksBack) {
     SearchOptions o;
     o.mode = SearchMode::kCopsExact;
     o.bdm.block = 6;
-    o.budget.max_results = 40;
+    o.max_results = 40;
     SearchCaches caches;
     caches.chunk_pool = std::move(p);
     auto search = PlanSearch::Create(m, table, o, std::move(caches));

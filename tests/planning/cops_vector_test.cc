@@ -31,7 +31,7 @@ TEST(CopsVectorTest, ReproducesGrid10B4) {
 
   SearchOptions options;
   options.mode = SearchMode::kCopsPaper;
-  options.budget.max_results = 30;
+  options.max_results = 30;
   auto search = PlanSearch::Create(MakeGrid(Eval1(10, GridActions::kFour)),
                                    table, options);
   ASSERT_TRUE(search.ok()) << search.status();

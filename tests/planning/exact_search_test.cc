@@ -55,7 +55,7 @@ TEST(CopsExactTest, EqualsBruteForceOnSmallRooms) {
     SearchOptions o;
     o.mode = SearchMode::kCopsExact;
     o.bdm = c.bdm;
-    o.budget.max_results = 0;
+    o.max_results = 0;
     auto search = PlanSearch::Create(m, table, o);
     ASSERT_TRUE(search.ok()) << search.status();
     const std::vector<PlanResult> found = RunAll(**search);
@@ -109,7 +109,7 @@ TEST(CopsExactTest, TimeVaryingAutomatonEqualsBruteForce) {
   SearchOptions o;
   o.mode = SearchMode::kCopsExact;
   o.bdm = BdmConfig{Partition::kRecursive, 3, 2, 1};
-  o.budget.max_results = 0;
+  o.max_results = 0;
   auto search = PlanSearch::Create(m, table, o);
   ASSERT_TRUE(search.ok()) << search.status();
   const std::vector<PlanResult> found = RunAll(**search);
@@ -215,7 +215,7 @@ TEST(PsiSolverTest, EqualsBruteForceOverAllSequences) {
       o.mode = SearchMode::kPsi;
       o.beta = beta;
       o.bdm = BdmConfig{Partition::kRecursive, 3, 2, 1};
-      o.budget.max_results = 0;
+      o.max_results = 0;
       auto search = PlanSearch::Create(m, table, o);
       ASSERT_TRUE(search.ok()) << search.status();
       const std::vector<PlanResult> found = RunAll(**search);
@@ -245,7 +245,7 @@ TEST(PsiSolverTest, SmallBetaAgreesWithCopsExact) {
   auto m = MakeGrid(Eval1(5, GridActions::kFive));
   SearchOptions o;
   o.bdm = BdmConfig{Partition::kRecursive, 4, 2, 1};
-  o.budget.max_results = 25;
+  o.max_results = 25;
   o.mode = SearchMode::kCopsExact;
   auto exact = PlanSearch::Create(m, table, o);
   o.mode = SearchMode::kPsi;
@@ -271,7 +271,7 @@ TEST(CopsExactTest, Grid10B4MatchesBruteForce) {
   auto m = MakeGrid(Eval1(10, GridActions::kFour));
   SearchOptions o;
   o.mode = SearchMode::kCopsExact;
-  o.budget.max_results = 40;
+  o.max_results = 40;
   auto search = PlanSearch::Create(m, table, o);
   ASSERT_TRUE(search.ok()) << search.status();
   const auto found = RunAll(**search);

@@ -49,6 +49,29 @@ TEST(NodeArenaTest, StopsGrowingAtMaxNodes) {
       kLastChunk << NodeArena::kSlotBits | (NodeArena::kNodesPerChunk - 1);
   EXPECT_LT(kLargest, uint64_t{SearchNode::kNoParent});
   EXPECT_EQ(kLastChunk, 0xFFFFu);
+  ChunkPool pool(0);
+  EXPECT_EQ(NodeArena(false, &pool).max_nodes(), NodeArena::kMaxNodes);
+
+  // Grow() refuses the chunk past the cap (here two chunks: kMaxNodes'
+  // 65,536 would map 128 GiB) and the arena keeps what it has.
+  NodeArena arena(/*with_payload=*/true, &pool, /*max_chunks=*/2);
+  EXPECT_EQ(arena.max_nodes(), 2u * NodeArena::kNodesPerChunk);
+  ASSERT_TRUE(arena.Grow());
+  ASSERT_TRUE(arena.Grow());
+  EXPECT_FALSE(arena.Grow());
+  EXPECT_EQ(arena.capacity(), 2u * NodeArena::kNodesPerChunk);
+  uint32_t last = 0;
+  while (arena.HasRoom(1)) {
+    last = arena.AddUninitialized();
+    arena[last].parent = last;
+    arena.payload(last) = 1.0;
+  }
+  EXPECT_EQ(arena.size(), 2u * NodeArena::kNodesPerChunk);
+  EXPECT_EQ(last, (uint32_t{1} << NodeArena::kSlotBits) |
+                      (NodeArena::kNodesPerChunk - 1));
+  EXPECT_FALSE(arena.Grow());
+  EXPECT_EQ(arena.capacity(), 2u * NodeArena::kNodesPerChunk);
+  EXPECT_EQ(arena[last].parent, last);
 }
 
 }  // namespace

@@ -4,7 +4,10 @@
 
 #include <atomic>
 #include <thread>
+#include <tuple>
+#include <vector>
 
+#include "core/budget/work_budget.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "planning_test_util.h"
@@ -20,7 +23,7 @@ SearchOptions Options(SearchMode mode, int64_t k) {
   SearchOptions o;
   o.mode = mode;
   o.bdm.block = 6;
-  o.budget.max_results = k;
+  o.max_results = k;
   return o;
 }
 
@@ -68,34 +71,70 @@ TEST(PlanSearchTest, ExhaustsSmallTrees) {
 
 TEST(PlanSearchTest, NodeBudget) {
   auto m = MakeGrid(Eval1(8, GridActions::kFive));
-  SearchOptions o = Options(SearchMode::kCopsExact, 0);
-  o.budget.max_nodes = 100;
-  auto search = PlanSearch::Create(m, MakeTestTable(5, 8), o);
+  WorkBudget budget(WorkLimits{.max_nodes = 100});
+  auto search = PlanSearch::Create(m, MakeTestTable(5, 8),
+                                   Options(SearchMode::kCopsExact, 0),
+                                   SearchCaches{}, &budget);
   ASSERT_TRUE(search.ok());
   EXPECT_EQ((*search)->Run([](const PlanResult&) { return true; }),
             StopReason::kNodeLimit);
   EXPECT_EQ((*search)->stats().nodes_expanded, 100);
 }
 
+// The DP (solved by Create) and the search's containers are charged to the
+// one budget, which the search never passes; its charges go back when it
+// is destroyed.
 TEST(PlanSearchTest, MemoryBudget) {
   auto m = MakeGrid(Eval1(8, GridActions::kFive));
   SearchOptions o = Options(SearchMode::kPsi, 0);
   o.beta = 1;
-  o.budget.max_memory_bytes = 16 << 20;
-  auto search = PlanSearch::Create(m, MakeTestTable(5, 8), o);
+  constexpr int64_t kBudget = 16 << 20;
+  WorkBudget budget(WorkLimits{.max_memory_bytes = kBudget});
+  auto search =
+      PlanSearch::Create(m, MakeTestTable(5, 8), o, SearchCaches{}, &budget);
   ASSERT_TRUE(search.ok());
+  const int64_t dp_bytes = DpSolution::BytesFor(m->num_states(), m->horizon(),
+                                                m->num_actions(), true);
+  EXPECT_EQ(budget.charged(), dp_bytes);
   EXPECT_EQ((*search)->Run([](const PlanResult&) { return true; }),
             StopReason::kMemoryLimit);
-  EXPECT_LE((*search)->stats().memory_bytes, 16 << 20);
+  EXPECT_LE((*search)->stats().memory_bytes, kBudget - dp_bytes);
+  EXPECT_GE(budget.charged(), dp_bytes + (*search)->stats().memory_bytes);
+  EXPECT_LE(budget.charged(), kBudget);
   EXPECT_GT((*search)->stats().nodes_expanded, 10000);
+  search->reset();
+  EXPECT_EQ(budget.charged(), 0);
+}
+
+// A budget shared with other work: what it already holds is not the
+// search's to use.
+TEST(PlanSearchTest, MemoryBudgetLeavesOtherChargesRoom) {
+  auto m = MakeGrid(Eval1(8, GridActions::kFive));
+  SearchOptions o = Options(SearchMode::kPsi, 0);
+  o.beta = 1;
+  auto run = [&](int64_t held) {
+    WorkBudget budget(WorkLimits{.max_memory_bytes = 16 << 20});
+    EXPECT_TRUE(budget.Charge(held, "other work").ok());
+    auto search =
+        PlanSearch::Create(m, MakeTestTable(5, 8), o, SearchCaches{}, &budget);
+    EXPECT_TRUE(search.ok());
+    EXPECT_EQ((*search)->Run([](const PlanResult&) { return true; }),
+              StopReason::kMemoryLimit);
+    EXPECT_LE(budget.charged(), 16 << 20);
+    return (*search)->stats().nodes_expanded;
+  };
+  EXPECT_LT(run(8 << 20), run(0));
 }
 
 TEST(PlanSearchTest, CancelFlagAndCancelMethod) {
   auto m = MakeGrid(Eval1(8, GridActions::kFive));
   std::atomic<bool> cancel{true};
-  SearchOptions o = Options(SearchMode::kCopsPaper, 0);
-  o.budget.cancel = &cancel;
-  auto search = PlanSearch::Create(m, MakeTestTable(5, 8), o);
+  WorkBudget budget(WorkLimits{}, &cancel);
+  // Solved beforehand: a DP solved by Create would stop on the flag first.
+  auto dp = std::make_shared<const DpSolution>(*DpSolution::Solve(*m));
+  auto search = PlanSearch::Create(m, MakeTestTable(5, 8),
+                                   Options(SearchMode::kCopsPaper, 0),
+                                   SearchCaches{dp, nullptr, nullptr}, &budget);
   ASSERT_TRUE(search.ok());
   EXPECT_EQ((*search)->Step(), PlanSearch::StepStatus::kStopped);
   EXPECT_EQ((*search)->stop_reason(), StopReason::kCancelled);
@@ -128,9 +167,10 @@ TEST(PlanSearchTest, CancelFromAnotherThread) {
   std::atomic<bool> cancel{false};
   SearchOptions o = Options(SearchMode::kPsi, 0);
   o.beta = 1;
-  o.budget.cancel = &cancel;
-  o.budget.max_memory_bytes = int64_t{1} << 30;  // safety net only
-  auto search = PlanSearch::Create(m, MakeTestTable(5, 8), o);
+  // The memory cap is a safety net only.
+  WorkBudget budget(WorkLimits{.max_memory_bytes = int64_t{1} << 30}, &cancel);
+  auto search =
+      PlanSearch::Create(m, MakeTestTable(5, 8), o, SearchCaches{}, &budget);
   ASSERT_TRUE(search.ok());
   std::thread other([&] { cancel.store(true); });
   const StopReason reason =
@@ -141,12 +181,30 @@ TEST(PlanSearchTest, CancelFromAnotherThread) {
 
 TEST(PlanSearchTest, DeadlineInThePast) {
   auto m = MakeGrid(Eval1(8, GridActions::kFive));
-  SearchOptions o = Options(SearchMode::kCopsPaper, 0);
-  o.budget.deadline = absl::Now() - absl::Seconds(1);
-  auto search = PlanSearch::Create(m, MakeTestTable(5, 8), o);
+  auto dp = std::make_shared<const DpSolution>(*DpSolution::Solve(*m));
+  WorkBudget budget(WorkLimits{.deadline = absl::Now() - absl::Seconds(1)});
+  auto search = PlanSearch::Create(m, MakeTestTable(5, 8),
+                                   Options(SearchMode::kCopsPaper, 0),
+                                   SearchCaches{dp, nullptr, nullptr}, &budget);
   ASSERT_TRUE(search.ok());
   EXPECT_FALSE((*search)->Next().has_value());
   EXPECT_EQ((*search)->stop_reason(), StopReason::kDeadline);
+  EXPECT_EQ((*search)->stats().nodes_expanded, 0);
+}
+
+// The budget's poll hook (the server's "has the client gone?") stops the
+// search as its cancellation does.
+TEST(PlanSearchTest, PollHookCancels) {
+  auto m = MakeGrid(Eval1(8, GridActions::kFive));
+  WorkBudget budget(WorkLimits{}, nullptr, [] { return true; });
+  auto dp = std::make_shared<const DpSolution>(*DpSolution::Solve(*m));
+  auto search = PlanSearch::Create(m, MakeTestTable(5, 8),
+                                   Options(SearchMode::kCopsExact, 0),
+                                   SearchCaches{dp, nullptr, nullptr}, &budget);
+  ASSERT_TRUE(search.ok());
+  EXPECT_EQ((*search)->Run([](const PlanResult&) { return true; }),
+            StopReason::kCancelled);
+  EXPECT_EQ((*search)->stats().nodes_expanded, 0);
 }
 
 TEST(PlanSearchTest, Validation) {
@@ -165,6 +223,12 @@ TEST(PlanSearchTest, Validation) {
   o = Options(SearchMode::kCopsPaper, -2);
   EXPECT_THAT(PlanSearch::Create(m, table, o).status().message(),
               HasSubstr("max_results must be >= 0, got -2"));
+  WorkBudget negative_nodes(WorkLimits{.max_nodes = -1});
+  EXPECT_THAT(PlanSearch::Create(m, table, Options(SearchMode::kCopsPaper, 1),
+                                 SearchCaches{}, &negative_nodes)
+                  .status()
+                  .message(),
+              HasSubstr("max_nodes must be >= 0, got -1"));
   o = Options(SearchMode::kCopsPaper, 1);
   o.start_state = 99;
   EXPECT_THAT(PlanSearch::Create(m, table, o).status().message(),
@@ -214,16 +278,54 @@ TEST(PlanSearchTest, PsiRefusesADpWithoutAllValues) {
   }
 }
 
+// Two runs of each mode hand out the same sequences, values and node counts
+// (and, with k = 20, that many: the equality of two empty runs proves
+// nothing).
 TEST(PlanSearchTest, Deterministic) {
   auto m = MakeGrid(Eval1(6, GridActions::kFive));
-  auto run = [&] {
-    auto search = PlanSearch::Create(m, MakeTestTable(5, 8, 7),
-                                     Options(SearchMode::kCopsPaper, 20));
-    std::vector<std::vector<int>> out;
-    while (auto r = (*search)->Next()) out.push_back(r->actions);
-    return out;
-  };
-  EXPECT_EQ(run(), run());
+  for (SearchMode mode :
+       {SearchMode::kCopsPaper, SearchMode::kCopsExact, SearchMode::kPsi}) {
+    auto run = [&] {
+      SearchOptions o = Options(mode, 20);
+      o.beta = 0.5;
+      auto search = PlanSearch::Create(m, MakeTestTable(5, 8, 7), o);
+      EXPECT_TRUE(search.ok()) << search.status();
+      std::vector<std::tuple<std::vector<int>, double, double, int64_t>> out;
+      while (auto r = (*search)->Next()) {
+        out.emplace_back(r->actions, r->reward, r->complexity,
+                         r->nodes_expanded);
+      }
+      EXPECT_EQ((*search)->stop_reason(), StopReason::kFoundK);
+      return out;
+    };
+    const auto first = run();
+    EXPECT_EQ(first.size(), 20u) << SearchModeName(mode);
+    EXPECT_EQ(first, run()) << SearchModeName(mode);
+  }
+}
+
+// The states and reward a result carries are those of running its actions
+// through the automaton (read off the search tree, not recomputed).
+TEST(PlanSearchTest, ResultsMatchTheirRuns) {
+  auto m = MakeGrid(Eval1(5, GridActions::kFive));
+  for (SearchMode mode :
+       {SearchMode::kCopsPaper, SearchMode::kCopsExact, SearchMode::kPsi}) {
+    SearchOptions o = Options(mode, 50);
+    o.beta = 0.25;
+    auto search = PlanSearch::Create(m, MakeTestTable(5, 8), o);
+    ASSERT_TRUE(search.ok()) << search.status();
+    int n = 0;
+    while (auto r = (*search)->Next()) {
+      ++n;
+      std::vector<StateId> states;
+      absl::StatusOr<double> reward =
+          m->Run(m->start_state(), r->actions, &states);
+      ASSERT_TRUE(reward.ok());
+      EXPECT_EQ(r->states, states) << SearchModeName(mode) << " " << n;
+      EXPECT_EQ(r->reward, *reward) << SearchModeName(mode) << " " << n;
+    }
+    EXPECT_EQ(n, 50) << SearchModeName(mode);
+  }
 }
 
 }  // namespace
