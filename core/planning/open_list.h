@@ -90,8 +90,9 @@ class OpenList {
            PriorityGrowthBytes(extra + move.priorities);
   }
   // Whether `extra` Push() calls and one Pop() leave every container as it
-  // is (nothing is allocated, bytes() stays the same).
-  bool HasRoom(size_t extra) const {
+  // is (nothing is allocated, bytes() stays the same). Asked before every
+  // expansion, so inlined as Pop() is.
+  [[gnu::always_inline]] bool HasRoom(size_t extra) const {
     const MoveNeeds move = NextMoveNeeds();
     const size_t q = extra + move.priorities;
     return segments_.HasRoom(extra + move.segments) &&
@@ -141,8 +142,9 @@ class OpenList {
     return segments_[top_.segment].entries[top_.count - 1 - depth];
   }
 
-  // Removes top_entry(). REQUIRES: !empty().
-  void Pop() {
+  // Removes top_entry(). REQUIRES: !empty(). Inlined into a search's loop
+  // (one per search order, more than the compiler inlines unasked).
+  [[gnu::always_inline]] void Pop() {
     --size_;
     NearPop();
     if (near_size_ == 0 && size_ > 0) MoveNextBin();

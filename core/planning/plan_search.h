@@ -147,8 +147,9 @@ class PlanSearch {
   bool CheckLimits();
   // False (and stopped) if room for an expansion with `extra` children does
   // not fit in the budget. Inline for the common case, in which every
-  // container has room and nothing is charged.
-  bool Reserve(size_t extra) {
+  // container has room and nothing is charged (forced: with one Step() per
+  // order the compiler's unit-growth limit would keep it out of line).
+  [[gnu::always_inline]] bool Reserve(size_t extra) {
     if (reserved_ && nodes_.HasRoom(1) && bdm_.HasRoom(extra + 1) &&
         open_.HasRoom(extra)) {
       return true;

@@ -1,7 +1,9 @@
 // SolveOptimal, Cops, Plan and Scap against a real kplan-server over
 // loopback, through the generated stub.
+#include <algorithm>
 #include <cmath>
 #include <functional>
+#include <map>
 #include <set>
 #include <thread>
 
@@ -167,10 +169,37 @@ TEST_F(PlanningRpcTest, CopsExactModeIsSortedByComplexity) {
   CopsRun run = Cops(request);
   ASSERT_TRUE(run.status.ok()) << run.status.error_message();
   ASSERT_EQ(run.solutions.size(), 40u);
-  for (size_t i = 1; i < run.solutions.size(); ++i) {
-    EXPECT_LE(run.solutions[i - 1].complexity(),
-              run.solutions[i].complexity() + 1e-9);
+  // The reference: every optimal sequence of the 7x7 room (6 moves right,
+  // 0, and 6 down, 1: C(12, 6) = 924), scored by the server's plain BDM
+  // estimator, not the search's incremental one.
+  v1::EstimateComplexityRequest all;
+  *all.mutable_estimator() = request.estimator();
+  std::string digits = "000000111111";
+  do {
+    all.add_sequences(digits);
+  } while (std::next_permutation(digits.begin(), digits.end()));
+  ASSERT_EQ(all.sequences_size(), 924);
+  v1::EstimateComplexityResponse scored;
+  grpc::ClientContext context;
+  ASSERT_TRUE(server_->stub().EstimateComplexity(&context, all, &scored).ok());
+  std::map<std::string, double> reference;
+  std::vector<double> least;
+  for (int i = 0; i < all.sequences_size(); ++i) {
+    reference[all.sequences(i)] = scored.results(i).value();
+    least.push_back(scored.results(i).value());
   }
+  std::sort(least.begin(), least.end());
+  // Each solution is an optimal sequence with its own BDM, and the first 40
+  // are the 40 least values of all (ties in any order).
+  std::set<std::string> distinct;
+  for (size_t i = 0; i < run.solutions.size(); ++i) {
+    const v1::Solution& s = run.solutions[i];
+    ASSERT_TRUE(reference.contains(s.digits())) << s.digits();
+    EXPECT_NEAR(s.complexity(), reference[s.digits()], 1e-9) << s.digits();
+    EXPECT_NEAR(s.complexity(), least[i], 1e-9) << "rank " << i + 1;
+    distinct.insert(s.digits());
+  }
+  EXPECT_EQ(distinct.size(), 40u);
 }
 
 TEST_F(PlanningRpcTest, FirstSolutionArrivesBeforeTheSearchEnds) {
