@@ -3,8 +3,10 @@
 //
 // Every loop that can run longer than a few milliseconds (DP layers, the
 // enumeration and sorting of stage classes, admissible-set builds, SCAP
-// stages and their workers) calls Check() every few thousand units of work;
-// allocations that grow with the request call Charge() first. Work stops on:
+// stages and their workers, PlanSearch's expansions) calls Check() every
+// few thousand units of work; allocations that grow with the request call
+// Charge() first. It is the only budget a request's work runs under (a
+// search's max_nodes is limits().max_nodes). Work stops on:
 //  * the deadline (DEADLINE_EXCEEDED),
 //  * Cancel(), a caller-owned cancel flag, or the `poll` hook returning true
 //    (CANCELLED); the hook (e.g. "has the client gone?") may be costly, so it
