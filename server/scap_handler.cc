@@ -53,7 +53,7 @@ struct ValidScap {
   ResolvedAutomaton automaton;
   ResolvedEstimator estimator;
   std::vector<int32_t> starts;
-  SearchBudget budget;
+  WorkLimits budget;  // max_results does not apply
   ScapStages stages;
 };
 
@@ -89,10 +89,10 @@ absl::StatusOr<ValidScap> Validate(ServerState& state,
       !s.ok()) {
     return s;
   }
-  absl::StatusOr<SearchBudget> budget =
+  absl::StatusOr<CheckedBudget> budget =
       ToCoreBudget(request.budget(), state.limits, /*default_results=*/1);
   if (!budget.ok()) return budget.status();
-  out.budget = *budget;
+  out.budget = budget->limits;
   if (AutomatonBytes(m) >= out.budget.max_memory_bytes) {
     return absl::InvalidArgumentError(absl::StrFormat(
         "budget.max_memory_bytes = %d (or the server's --max_memory_bytes "
@@ -201,14 +201,18 @@ grpc::Status HandleScap(ServerState& state, grpc::ServerContext* context,
   absl::StatusOr<ValidScap> valid = Validate(state, request);
   if (!valid.ok()) return ToGrpc(valid.status());
   const Automaton& m = *valid->automaton.automaton;
-  // The memory budget covers the automaton and all the work.
-  absl::StatusOr<std::unique_ptr<Admission>> admission = Admission::Admit(
-      state, context, valid->budget.max_memory_bytes,
-      valid->budget.max_memory_bytes - AutomatonBytes(m),
-      valid->budget.max_nodes, /*slot=*/true, std::move(valid->build_memory));
+  // The memory budget covers the automaton (charged now) and all the work.
+  absl::StatusOr<std::unique_ptr<Admission>> admission =
+      Admission::Admit(state, context, valid->budget.max_memory_bytes,
+                       valid->budget.max_memory_bytes, valid->budget.max_nodes,
+                       /*slot=*/true, std::move(valid->build_memory));
   if (!admission.ok()) return ToGrpc(admission.status());
   ActiveSearch active(state.metrics);
   WorkBudget& budget = (*admission)->budget();
+  if (absl::Status s = budget.Charge(AutomatonBytes(m), "the automaton");
+      !s.ok()) {
+    return ToGrpc(s);
+  }
 
   log.Add("constraint", valid->stages.hard ? "hard" : "soft");
   v1::ScapResponse final_event;
