@@ -5,9 +5,12 @@ target_include_directories(kplan_server_scrape PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(kplan_server_scrape PUBLIC absl::status absl::statusor
   absl::strings)
 
-# The CLI's parts without a channel: command-line parsing, output (text,
-# protobuf JSON lines, errors), renderings and the load report; unit-tested
-# by tests/client.
+# CLI11 (Debian's libcli11-dev, header-only): subcommands, flags and help.
+find_package(CLI11 CONFIG REQUIRED)
+
+# The CLI's parts without a channel: the command line (on CLI11), output
+# (text, protobuf JSON lines, errors), renderings and the load report;
+# unit-tested by tests/client.
 add_library(kplan_cli STATIC
   command_line.cc
   loadtest_report.cc
@@ -15,7 +18,7 @@ add_library(kplan_cli STATIC
   render.cc)
 target_include_directories(kplan_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(kplan_cli PUBLIC kplan_proto kplan_core absl::status
-  absl::statusor absl::flags absl::flags_usage absl::strings absl::time)
+  absl::statusor absl::strings absl::time PRIVATE CLI11::CLI11)
 
 # kplan: the command-line client.
 add_executable(kplan
@@ -23,11 +26,15 @@ add_executable(kplan
   channel.cc
   complexity_command.cc
   health_command.cc
+  info_command.cc
   loadtest_command.cc
   planning_commands.cc
   request_flags.cc
   scenarios.cc
   tables_command.cc)
+# absl::flags: channel.cc keeps its settings in absl flags, which main.cc
+# sets from the parsed command line (nothing parses argv with them).
 target_link_libraries(kplan PRIVATE kplan_cli kplan_server_scrape kplan_core
-  kplan_proto absl::status absl::statusor absl::flags absl::flags_usage
-  absl::strings absl::time)
+  kplan_proto absl::status absl::statusor absl::flags absl::strings
+  absl::time)
+target_compile_definitions(kplan PRIVATE KPLAN_VERSION="${PROJECT_VERSION}")

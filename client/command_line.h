@@ -1,68 +1,183 @@
-// kplan's command line: flags parsed into their absl flags without letting
-// Abseil exit the process (every flag error is bad usage, exit status 2),
-// and checks of flag values whose messages show the value as given.
+// kplan's command line on CLI11: subcommands declared once, each with its
+// own flags bound to fields of its own struct, and help, --helpfull and
+// --version generated from those declarations. Flags may come before or
+// after the subcommand. Every value is checked against the rule declared
+// with its flag and every problem is reported at once, each naming the flag
+// and the text given; any problem is bad usage (exit status 2) and no
+// subcommand runs.
 #ifndef KPLAN_CLIENT_COMMAND_LINE_H_
 #define KPLAN_CLIENT_COMMAND_LINE_H_
 
-#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "absl/flags/flag.h"
-#include "absl/flags/reflection.h"
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
-#include "absl/strings/str_cat.h"
 #include "absl/strings/string_view.h"
+#include "absl/time/time.h"
+
+namespace CLI {
+class App;
+class Option;
+}  // namespace CLI
 
 namespace kplan::client {
 
-// Sets the flags in argv[1..] (--name=value, --name value, --name and
-// --noname for booleans, "--" ends the flags) and returns the positional
-// arguments in order. Every problem is collected into one
-// INVALID_ARGUMENT naming the flag and the text given: an unknown flag, a
-// value that does not parse, a missing or empty value (Abseil's --flagfile
-// and --fromenv are not kplan's: unknown flags). The usage flags
-// (--help, --helpfull, --helpon, ...) are recorded for
-// absl::flags_internal::HandleUsageFlags.
-absl::StatusOr<std::vector<std::string>> ParseCommandLine(int argc,
-                                                          char** argv);
+// The flags every subcommand takes.
+struct CommonFlags {
+  std::string server;  // default: $KPLAN_SERVER if set, else localhost:50051
+  int timeout_ms = 30000;
+  std::string format = "text";  // text, jsonl or json (= jsonl)
+  std::string tls_ca_file, tls_cert_file, tls_key_file, tls_server_name;
+};
 
-// The names of the flags given on the command line, sorted.
-std::vector<std::string> GivenFlags();
+// The address --server takes when not given: $KPLAN_SERVER when set and
+// not empty, else localhost:50051.
+std::string DefaultServer();
 
-// OK iff every flag given is in `common` or `accepted`; else the
-// INVALID_ARGUMENT naming the first other one, which `subcommand` would
-// ignore.
-absl::Status CheckFlagsApply(absl::string_view subcommand,
-                             const std::vector<absl::string_view>& common,
-                             const std::vector<absl::string_view>& accepted);
+// One flag as declared: how its text becomes a value, or the error naming
+// the flag and the text.
+struct FlagSpec;
+
+// A subcommand: its flags (in help order, under the current group) and the
+// function that runs it with the positional arguments.
+class Command {
+ public:
+  using Runner = std::function<int(const std::vector<std::string>& args)>;
+
+  // The flags that follow are listed under `title` in help.
+  Command& Group(std::string title);
+
+  // Text flags: any non-empty text.
+  void Text(const std::string& name, std::string* out, const std::string& help);
+  // One of `choices` (written `rule` in messages, e.g. "paper or exact").
+  void Choice(const std::string& name, std::string* out,
+              std::vector<std::string> choices, const std::string& rule,
+              const std::string& help);
+  // Integers >= min; an optional stays empty when the flag is not given.
+  void Integer(const std::string& name, int* out, int64_t min,
+               const std::string& help);
+  void Integer(const std::string& name, std::optional<int>* out, int64_t min,
+               const std::string& help);
+  void Integer(const std::string& name, std::optional<int64_t>* out,
+               int64_t min, const std::string& help);
+  // Finite numbers >= min.
+  void Number(const std::string& name, double* out, double min,
+              const std::string& help);
+  void Number(const std::string& name, std::optional<double>* out, double min,
+              const std::string& help);
+  // A finite duration > 0 such as 10s, 1.5m, 500ms.
+  void Duration(const std::string& name, absl::Duration* out,
+                const std::string& help);
+  // --name, --name=true|false, --noname.
+  void Bool(const std::string& name, bool* out, const std::string& help);
+  // The positional arguments, shown as `name` in the usage line.
+  void Args(const std::string& name, const std::string& help);
+
+  // Makes `run` the subcommand's body, called with the positional
+  // arguments and a struct of the subcommand's flags, which is returned:
+  // the flags declared with it write into it as they are parsed.
+  template <typename Flags>
+  Flags* Runs(int (*run)(const Flags&, const std::vector<std::string>&)) {
+    auto flags = std::make_shared<Flags>();
+    run_ = [run, raw = flags.get()](const std::vector<std::string>& args) {
+      return run(*raw, args);
+    };
+    owned_ = std::move(flags);
+    return static_cast<Flags*>(owned_.get());
+  }
+  // The same for a subcommand with no flags of its own.
+  void Runs(Runner run) { run_ = std::move(run); }
+
+  const std::string& name() const { return name_; }
+
+ private:
+  friend class CommandLine;
+  Command(class CommandLine* line, CLI::App* app, std::string name);
+  void Add(std::shared_ptr<FlagSpec> spec, const std::string& help);
+
+  class CommandLine* line_;
+  CLI::App* app_;
+  std::string name_;
+  Runner run_;
+  std::string group_;
+  bool has_args_ = false;
+  std::map<std::string, std::shared_ptr<FlagSpec>> flags_;  // by name
+  std::shared_ptr<void> owned_;
+};
+
+// The program: its subcommands, help text and version.
+class CommandLine {
+ public:
+  // `footer` ends `PROGRAM --help` (e.g. exit statuses and output formats).
+  CommandLine(std::string program, std::string version, std::string description,
+              std::string footer);
+  ~CommandLine();
+
+  // Declares a subcommand (with the common flags); give the Command
+  // returned its body (Runs) and flags.
+  Command& Add(const std::string& name, const std::string& description);
+
+  // What Parse found: the subcommand and its positional arguments, or that
+  // help or the version was printed (on stdout).
+  struct Parsed {
+    const Command* command = nullptr;
+    std::vector<std::string> args;
+    bool printed = false;
+  };
+  // Parses argv[1..] into the flags' structs. INVALID_ARGUMENT lists every
+  // problem, "; "-separated, each naming the flag and the text given.
+  absl::StatusOr<Parsed> Parse(int argc, char** argv);
+
+  // Parses argv and runs the subcommand; the process exit status. --help,
+  // SUBCOMMAND --help, --helpfull and --version print on stdout and return
+  // 0; any usage problem is reported (in --format jsonl as one CliError
+  // line) and returns 2.
+  int Run(int argc, char** argv);
+
+  // Called after a successful parse, before the subcommand runs.
+  void BeforeRun(std::function<void(const CommonFlags&)> hook) {
+    before_run_ = std::move(hook);
+  }
+
+ private:
+  friend class Command;
+  // A flag's option in a subcommand, or its copy in the program.
+  struct Binding {
+    std::string name;
+    bool negated = false;            // --noNAME
+    std::shared_ptr<FlagSpec> spec;  // null for the program's copies
+  };
+  // The program's copy of a flag, so that it may also be given before the
+  // subcommand: hidden from help unless it is a common flag.
+  void AddEarly(const FlagSpec& spec, const std::string& help);
+  void AddCommonFlags(Command& command);
+  // Sets the flags given, in order; the problems found.
+  std::vector<std::string> Apply(const Command* command);
+  std::string Unknown(absl::string_view arg, const Command* command) const;
+
+  std::unique_ptr<CLI::App> app_;
+  std::string program_;
+  std::vector<std::unique_ptr<Command>> commands_;
+  std::map<std::string, bool> early_;  // the program's copies, by name
+  std::map<const CLI::Option*, Binding> bindings_;
+  bool adding_common_ = false;
+  std::vector<CLI::Option*> common_options_;  // in the subcommands
+  CommonFlags common_;
+  std::function<void(const CommonFlags&)> before_run_;
+};
 
 // The text given for flag `name` on the command line (its last occurrence),
-// or, if it was not given, the flag's current value.
+// or "" if it was not given.
 std::string GivenText(absl::string_view name);
 
 // INVALID_ARGUMENT "--NAME must be RULE, got TEXT" with the text as given.
 absl::Status FlagError(absl::string_view name, absl::string_view rule);
-
-// The value of an optional numeric flag, or its error if given and below
-// `min` (or, for doubles, not finite).
-template <typename T>
-absl::StatusOr<std::optional<T>> FlagAtLeast(
-    const absl::Flag<std::optional<T>>& flag, T min) {
-  const std::optional<T> value = absl::GetFlag(flag);
-  if (!value.has_value()) return value;
-  bool ok = *value >= min;
-  if constexpr (std::is_floating_point_v<T>) ok = ok && std::isfinite(*value);
-  if (!ok) {
-    return FlagError(absl::GetFlagReflectionHandle(flag).Name(),
-                     std::is_floating_point_v<T>
-                         ? absl::StrCat("finite and >= ", min)
-                         : absl::StrCat(">= ", min));
-  }
-  return value;
-}
 
 }  // namespace kplan::client
 

@@ -1,21 +1,22 @@
-// The kplan subcommands. Each takes the positional arguments after the
-// subcommand name and returns the process exit code.
+// The kplan subcommands. Each Add*Command declares one subcommand on the
+// command line: its description, its flags and the function that runs it
+// (which returns the process exit status).
 #ifndef KPLAN_CLIENT_COMMANDS_H_
 #define KPLAN_CLIENT_COMMANDS_H_
 
-#include <string>
-#include <vector>
+#include "client/command_line.h"
 
 namespace kplan::client {
 
-int RunComplexity(const std::vector<std::string>& args);
-int RunTables(const std::vector<std::string>& args);
-int RunHealth(const std::vector<std::string>& args);
-int RunSolve(const std::vector<std::string>& args);
-int RunCops(const std::vector<std::string>& args);
-int RunPlan(const std::vector<std::string>& args);
-int RunScap(const std::vector<std::string>& args);
-int RunLoadtest(const std::vector<std::string>& args);
+void AddComplexityCommand(CommandLine& line);
+void AddTablesCommand(CommandLine& line);
+void AddInfoCommand(CommandLine& line);
+void AddHealthCommand(CommandLine& line);
+void AddSolveCommand(CommandLine& line);
+void AddCopsCommand(CommandLine& line);
+void AddPlanCommand(CommandLine& line);
+void AddScapCommand(CommandLine& line);
+void AddLoadtestCommand(CommandLine& line);
 
 }  // namespace kplan::client
 

@@ -8,30 +8,25 @@
 #include <string>
 #include <vector>
 
-#include "absl/flags/flag.h"
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "client/channel.h"
-#include "client/command_line.h"
 #include "client/commands.h"
 #include "client/output.h"
 #include "client/request_flags.h"
 #include "kplan/v1/cli.pb.h"
 #include "kplan/v1/planner.grpc.pb.h"
 
-ABSL_FLAG(std::string, input, "",
-          "complexity: file with one sequence per line ('-' for stdin); "
-          "instead of SEQ...");
-ABSL_FLAG(int, batch, 10000,
-          "complexity: sequences per request, >= 1 (the server's "
-          "--max_batch_sequences caps it)");
-ABSL_FLAG(bool, blocks, false,
-          "complexity: also print each BDM decomposition: value, then "
-          "block:count:ctm");
-
 namespace kplan::client {
 namespace {
+
+struct ComplexityFlags {
+  EstimatorFlags estimator;
+  std::string input;
+  int batch = 10000;
+  bool blocks = false;
+};
 
 bool ReadSequences(const std::string& path, std::vector<std::string>* out,
                    std::string* error) {
@@ -53,18 +48,14 @@ bool ReadSequences(const std::string& path, std::vector<std::string>* out,
   return true;
 }
 
-}  // namespace
-
-int RunComplexity(const std::vector<std::string>& args) {
+int RunComplexity(const ComplexityFlags& flags,
+                  const std::vector<std::string>& args) {
   v1::EstimateComplexityRequest request;
-  if (absl::Status s = ApplyEstimatorFlags(request.mutable_estimator());
-      !s.ok()) {
-    return UsageError(std::string(s.message()));
-  }
-  request.set_include_blocks(absl::GetFlag(FLAGS_blocks));
+  ApplyEstimatorFlags(flags.estimator, request.mutable_estimator());
+  request.set_include_blocks(flags.blocks);
 
   std::vector<std::string> sequences = args;
-  const std::string input = absl::GetFlag(FLAGS_input);
+  const std::string& input = flags.input;
   if (!input.empty()) {
     if (!sequences.empty()) {
       return UsageError("give sequences as arguments or --input, not both");
@@ -75,10 +66,7 @@ int RunComplexity(const std::vector<std::string>& args) {
   if (sequences.empty()) {
     return UsageError("no sequences: give SEQ... or --input FILE");
   }
-  const int batch = absl::GetFlag(FLAGS_batch);
-  if (batch < 1) {
-    return UsageError(std::string(FlagError("batch", ">= 1").message()));
-  }
+  const int batch = flags.batch;
   auto stub = v1::Planner::NewStub(MakeChannel());
   // One request per batch, in input order, so any input size works.
   for (size_t first = 0; first < sequences.size(); first += batch) {
@@ -110,6 +98,28 @@ int RunComplexity(const std::vector<std::string>& args) {
     }
   }
   return kExitOk;
+}
+
+}  // namespace
+
+void AddComplexityCommand(CommandLine& line) {
+  Command& command = line.Add(
+      "complexity",
+      "Estimate the complexity of digit-string sequences (SEQ... or --input "
+      "FILE; one value per line, in order)");
+  ComplexityFlags* flags = command.Runs(RunComplexity);
+  command.Args("SEQ", "Sequences of digits, e.g. 0123");
+  AddEstimatorFlags(command, &flags->estimator);
+  command.Group("Input and output");
+  command.Text("input", &flags->input,
+               "File with one sequence per line ('-' for stdin); instead of "
+               "SEQ...");
+  command.Integer("batch", &flags->batch, 1,
+                  "Sequences per request (default 10000; the server's "
+                  "--max_batch_sequences caps it)");
+  command.Bool("blocks", &flags->blocks,
+               "Also print each BDM decomposition: value, then "
+               "block:count:ctm");
 }
 
 }  // namespace kplan::client

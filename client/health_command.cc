@@ -11,6 +11,7 @@
 #include "grpc/health/v1/health.grpc.pb.h"
 
 namespace kplan::client {
+namespace {
 
 int RunHealth(const std::vector<std::string>& args) {
   if (args.size() > 1) return UsageError("health takes at most a service name");
@@ -33,6 +34,15 @@ int RunHealth(const std::vector<std::string>& args) {
     std::printf("%s\n", name.c_str());
   }
   return response.status() == Response::SERVING ? kExitOk : kExitFailure;
+}
+
+}  // namespace
+
+void AddHealthCommand(CommandLine& line) {
+  Command& command =
+      line.Add("health", "Check the server's health (exit 0 iff SERVING)");
+  command.Runs(RunHealth);
+  command.Args("SERVICE", "The service to check (default: the whole server)");
 }
 
 }  // namespace kplan::client

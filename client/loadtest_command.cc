@@ -20,14 +20,11 @@
 #include <thread>
 #include <vector>
 
-#include "absl/flags/declare.h"
-#include "absl/flags/flag.h"
 #include "absl/status/status.h"
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "absl/time/time.h"
 #include "client/channel.h"
-#include "client/command_line.h"
 #include "client/commands.h"
 #include "client/loadtest_report.h"
 #include "client/output.h"
@@ -35,23 +32,22 @@
 #include "client/rss_probe.h"
 #include "kplan/v1/planner.grpc.pb.h"
 
-ABSL_DECLARE_FLAG(std::string, mode);
-
-ABSL_FLAG(int, streams, 8, "loadtest: concurrent COPS streams, >= 0");
-ABSL_FLAG(double, unary_rate, 0,
-          "loadtest: unary requests per second, finite and >= 0");
-ABSL_FLAG(absl::Duration, duration, absl::Seconds(10),
-          "loadtest: how long new requests are started, > 0, e.g. 60s");
-ABSL_FLAG(std::optional<int>, server_pid, std::nullopt,
-          "loadtest: sample this local process's RSS (/proc/PID/status)");
-ABSL_FLAG(std::string, metrics_url, "",
-          "loadtest: sample RSS from the server's Prometheus endpoint, "
-          "HOST:PORT[/metrics]");
-
 namespace kplan::client {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+struct LoadtestFlags {
+  AutomatonFlags automaton;
+  EstimatorFlags estimator;
+  BudgetFlags budget;
+  std::string mode;
+  int streams = 8;
+  double unary_rate = 0;
+  absl::Duration duration = absl::Seconds(10);
+  std::optional<int> server_pid;
+  std::string metrics_url;
+};
 
 std::string CodeName(grpc::StatusCode code) {
   return absl::StatusCodeToString(static_cast<absl::StatusCode>(code));
@@ -64,10 +60,12 @@ double MsSince(Clock::time_point start) {
 
 // The COPS request every stream repeats: --spec and the planning flags, with
 // the default eval1(10), four moves, table kplan-b4-d12, k = 30.
-absl::StatusOr<v1::CopsRequest> BuildCops() {
+absl::StatusOr<v1::CopsRequest> BuildCops(const LoadtestFlags& flags) {
   v1::CopsRequest request;
-  if (absl::Status s = LoadSpec(&request); !s.ok()) return s;
-  if (absl::Status s = ApplyGridFlags(request.mutable_automaton()); !s.ok()) {
+  if (absl::Status s = LoadSpec(flags.automaton, &request); !s.ok()) return s;
+  if (absl::Status s =
+          ApplyGridFlags(flags.automaton, request.mutable_automaton());
+      !s.ok()) {
     return s;
   }
   if (request.automaton().kind_case() == v1::Automaton::KIND_NOT_SET) {
@@ -76,27 +74,16 @@ absl::StatusOr<v1::CopsRequest> BuildCops() {
     grid->set_size(10);
     grid->set_actions(v1::GRID_ACTION_SET_FOUR);
   }
-  if (absl::Status s = ApplyEstimatorFlags(request.mutable_estimator());
-      !s.ok()) {
-    return s;
-  }
+  ApplyEstimatorFlags(flags.estimator, request.mutable_estimator());
   if (request.estimator().table().empty()) {
     request.mutable_estimator()->set_table("kplan-b4-d12");
   }
-  if (absl::Status s = ApplyBudgetFlags(request.mutable_budget()); !s.ok()) {
-    return s;
-  }
+  ApplyBudgetFlags(flags.budget, request.mutable_budget());
   if (!request.budget().has_max_results()) {
     request.mutable_budget()->set_max_results(30);
   }
-  const std::string mode = absl::GetFlag(FLAGS_mode);
-  if (mode == "exact") {
-    request.set_mode(v1::COPS_MODE_EXACT);
-  } else if (mode == "paper") {
-    request.set_mode(v1::COPS_MODE_PAPER);
-  } else if (!mode.empty()) {
-    return FlagError("mode", "paper or exact");
-  }
+  if (flags.mode == "exact") request.set_mode(v1::COPS_MODE_EXACT);
+  if (flags.mode == "paper") request.set_mode(v1::COPS_MODE_PAPER);
   if (request.mode() == v1::COPS_MODE_UNSPECIFIED) {
     request.set_mode(v1::COPS_MODE_PAPER);
   }
@@ -241,40 +228,24 @@ void StreamLoop(v1::Planner::Stub& stub, const v1::CopsRequest& request,
   }
 }
 
-}  // namespace
-
-int RunLoadtest(const std::vector<std::string>& args) {
+int RunLoadtest(const LoadtestFlags& flags,
+                const std::vector<std::string>& args) {
   if (!args.empty()) return UsageError("loadtest takes no arguments");
-  const int streams = absl::GetFlag(FLAGS_streams);
-  const double rate = absl::GetFlag(FLAGS_unary_rate);
-  const absl::Duration duration = absl::GetFlag(FLAGS_duration);
-  if (streams < 0) {
-    return UsageError(std::string(FlagError("streams", ">= 0").message()));
-  }
-  if (!(std::isfinite(rate) && rate >= 0)) {
-    return UsageError(
-        std::string(FlagError("unary_rate", "finite and >= 0").message()));
-  }
-  if (duration <= absl::ZeroDuration() ||
-      duration == absl::InfiniteDuration()) {
-    return UsageError(
-        std::string(FlagError("duration", "finite and > 0").message()));
-  }
-  absl::StatusOr<std::optional<int>> pid = FlagAtLeast(FLAGS_server_pid, 1);
-  if (!pid.ok()) return UsageError(std::string(pid.status().message()));
-  if (pid->has_value() && !absl::GetFlag(FLAGS_metrics_url).empty()) {
+  const int streams = flags.streams;
+  const double rate = flags.unary_rate;
+  const absl::Duration duration = flags.duration;
+  if (flags.server_pid.has_value() && !flags.metrics_url.empty()) {
     return UsageError("give --server_pid or --metrics_url, not both");
   }
   std::optional<RssProbe> probe;
-  if (pid->has_value()) {
-    probe = RssProbe::ForPid(**pid);
-  } else if (!absl::GetFlag(FLAGS_metrics_url).empty()) {
-    absl::StatusOr<RssProbe> p =
-        RssProbe::ForMetricsUrl(absl::GetFlag(FLAGS_metrics_url));
+  if (flags.server_pid.has_value()) {
+    probe = RssProbe::ForPid(*flags.server_pid);
+  } else if (!flags.metrics_url.empty()) {
+    absl::StatusOr<RssProbe> p = RssProbe::ForMetricsUrl(flags.metrics_url);
     if (!p.ok()) return UsageError(std::string(p.status().message()));
     probe = *p;
   }
-  absl::StatusOr<v1::CopsRequest> cops = BuildCops();
+  absl::StatusOr<v1::CopsRequest> cops = BuildCops(flags);
   if (!cops.ok()) return UsageError(std::string(cops.status().message()));
 
   auto stub = v1::Planner::NewStub(MakeChannel());
@@ -385,6 +356,36 @@ int RunLoadtest(const std::vector<std::string>& args) {
     std::fputs(RenderText(report).c_str(), stdout);
   }
   return failed || growing ? kExitFailure : kExitOk;
+}
+
+}  // namespace
+
+void AddLoadtestCommand(CommandLine& line) {
+  Command& command = line.Add(
+      "loadtest",
+      "Load a server for --duration: --streams COPS streams, --unary_rate "
+      "requests/s; reports throughput, latency, errors, the server's RSS "
+      "(--server_pid or --metrics_url)");
+  LoadtestFlags* flags = command.Runs(RunLoadtest);
+  AddAutomatonFlags(command, &flags->automaton);
+  AddEstimatorFlags(command, &flags->estimator);
+  AddBudgetFlags(command, &flags->budget, /*with_k=*/true);
+  command.Group("Load");
+  command.Choice("mode", &flags->mode, {"paper", "exact"}, "paper or exact",
+                 "COPS mode: paper or exact (default: the spec's mode, else "
+                 "paper)");
+  command.Integer("streams", &flags->streams, 0,
+                  "Concurrent COPS streams (default 8)");
+  command.Number("unary_rate", &flags->unary_rate, 0.0,
+                 "Unary requests per second (default 0)");
+  command.Duration("duration", &flags->duration,
+                   "How long new requests are started, e.g. 60s (default "
+                   "10s)");
+  command.Integer("server_pid", &flags->server_pid, 1,
+                  "Sample this local process's RSS (/proc/PID/status)");
+  command.Text("metrics_url", &flags->metrics_url,
+               "Sample RSS from the server's Prometheus endpoint, "
+               "HOST:PORT[/metrics]");
 }
 
 }  // namespace kplan::client

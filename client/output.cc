@@ -2,18 +2,16 @@
 
 #include <cstdio>
 
-#include "absl/flags/flag.h"
 #include "absl/strings/escaping.h"
 #include "absl/strings/str_cat.h"
 #include "google/protobuf/util/json_util.h"
 #include "kplan/v1/cli.pb.h"
 
-ABSL_FLAG(std::string, format, "text",
-          "Output: text (for people) or jsonl (one protobuf JSON message per "
-          "line; json is a synonym)");
-
 namespace kplan::client {
 namespace {
+
+// Set by the command line once parsed.
+bool json_lines = false;
 
 // Prints the error as text or as a CliError line; returns `exit_status`.
 int PrintError(absl::StatusCode code, absl::string_view message,
@@ -48,18 +46,9 @@ int PrintError(absl::StatusCode code, absl::string_view message,
 
 }  // namespace
 
-bool Jsonl() {
-  const std::string format = absl::GetFlag(FLAGS_format);
-  return format == "jsonl" || format == "json";
-}
+bool Jsonl() { return json_lines; }
 
-absl::Status CheckFormat() {
-  const std::string format = absl::GetFlag(FLAGS_format);
-  if (format == "text" || Jsonl()) return absl::OkStatus();
-  return absl::InvalidArgumentError(
-      absl::StrCat("--format must be text or jsonl, got \"",
-                   absl::CHexEscape(format), "\""));
-}
+void SetJsonl(bool on) { json_lines = on; }
 
 absl::StatusOr<std::string> JsonLine(const google::protobuf::Message& message) {
   google::protobuf::util::JsonPrintOptions options;

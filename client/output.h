@@ -8,13 +8,10 @@
 
 #include <string>
 
-#include "absl/flags/declare.h"
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "google/protobuf/message.h"
 #include "grpcpp/support/status.h"
-
-ABSL_DECLARE_FLAG(std::string, format);
 
 namespace kplan::client {
 
@@ -22,10 +19,10 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;
 inline constexpr int kExitUsage = 2;
 
-// --format is jsonl (or its synonym json).
+// Whether results and errors print as JSON lines (--format jsonl); set once
+// the command line is parsed, text until then.
 bool Jsonl();
-// OK iff --format is text, jsonl or json; else the error naming the value.
-absl::Status CheckFormat();
+void SetJsonl(bool jsonl);
 
 // `message` in protobuf's JSON mapping on one line, with the .proto field
 // names and every field (also those at their default): 64-bit integers as

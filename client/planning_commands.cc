@@ -10,7 +10,6 @@
 #include <limits>
 #include <optional>
 
-#include "absl/flags/flag.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/escaping.h"
 #include "absl/strings/numbers.h"
@@ -18,7 +17,6 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
 #include "client/channel.h"
-#include "client/command_line.h"
 #include "client/commands.h"
 #include "client/output.h"
 #include "client/render.h"
@@ -27,60 +25,94 @@
 #include "core/maps/grid_paths.h"
 #include "kplan/v1/planner.grpc.pb.h"
 
-ABSL_FLAG(std::string, svg, "",
-          "solve, cops, plan, scap: also write an SVG figure to this file");
-ABSL_FLAG(std::string, mode, "",
-          "cops, loadtest: paper or exact (default: the spec's mode, else "
-          "paper)");
-ABSL_FLAG(std::optional<double>, beta, std::nullopt,
-          "plan: bits of complexity worth one unit of reward, finite and >= 0 "
-          "(default 0)");
-ABSL_FLAG(std::optional<int>, start_state, std::nullopt,
-          "solve, cops, plan: start state index >= 0 (default: the "
-          "automaton's)");
-ABSL_FLAG(std::string, start_cell, "",
-          "solve, cops, plan: start cell X,Y of a grid world (instead of "
-          "--start_state)");
-ABSL_FLAG(std::optional<int>, progress_interval_ms, std::nullopt,
-          "cops, plan: milliseconds between progress events (the server "
-          "takes >= 10; default 500)");
-ABSL_FLAG(std::optional<int>, stage_length, std::nullopt,
-          "scap: actions per stage, >= 1 (default 12)");
-ABSL_FLAG(std::string, limits, "",
-          "scap hard: complexity limit per stage, one or one per stage "
-          "(comma-separated; inf for none)");
-ABSL_FLAG(std::string, betas, "",
-          "scap soft: penalty per stage, one or one per stage");
-ABSL_FLAG(std::string, method, "",
-          "scap hard: enumerate or search (default enumerate)");
-ABSL_FLAG(std::optional<double>, margin, std::nullopt,
-          "scap hard, search: margin delta, finite and >= 0 (default 2)");
-ABSL_FLAG(std::string, starts, "",
-          "scap: start cells X,Y;X,Y;... of a grid world to extract plans "
-          "from");
-ABSL_FLAG(bool, values, false,
-          "solve, scap: V_0 of every state (with its cell in a grid world)");
-ABSL_FLAG(bool, bfs_path, false,
-          "cops: also return the path a plain breadth-first search finds "
-          "(include_bfs_path; grid worlds with the default horizon)");
-ABSL_FLAG(bool, action_names, false,
-          "cops, plan, scap: repeat the action names in every solution or "
-          "plan (include_action_names; they are in the summary anyway)");
-
 namespace kplan::client {
 namespace {
 
 // Rooms wider or taller than this are not printed as text.
 constexpr int kMaxAsciiSide = 120;
 
+// --start_state, --start_cell.
+struct StartFlags {
+  std::optional<int> start_state;
+  std::string start_cell;
+};
+
+void AddStartFlags(Command& command, StartFlags* flags) {
+  command.Group("Start");
+  command.Integer("start_state", &flags->start_state, 0,
+                  "Start state index (default: the automaton's)");
+  command.Text("start_cell", &flags->start_cell,
+               "Start cell X,Y of a grid world (instead of --start_state)");
+}
+
+struct SolveFlags {
+  AutomatonFlags automaton;
+  StartFlags start;
+  bool values = false;
+  std::string svg;
+};
+
+// What Cops and Plan share.
+struct SearchFlags {
+  AutomatonFlags automaton;
+  EstimatorFlags estimator;
+  BudgetFlags budget;
+  StartFlags start;
+  std::optional<int> progress_interval_ms;
+  bool action_names = false;
+  std::string svg;
+};
+
+struct CopsFlags : SearchFlags {
+  std::string mode;
+  bool bfs_path = false;
+  ScenarioFlags scenarios;
+};
+
+struct PlanFlags : SearchFlags {
+  std::optional<double> beta;
+};
+
+struct ScapFlags {
+  AutomatonFlags automaton;
+  EstimatorFlags estimator;
+  BudgetFlags budget;
+  std::optional<int> stage_length;
+  std::string limits, betas, method, starts;
+  std::optional<double> margin;
+  bool values = false, action_names = false;
+  std::string svg;
+};
+
+void AddSvgFlag(Command& command, std::string* svg) {
+  command.Text("svg", svg, "Also write an SVG figure to this file");
+}
+
+void AddSearchFlags(Command& command, SearchFlags* flags) {
+  AddAutomatonFlags(command, &flags->automaton);
+  AddStartFlags(command, &flags->start);
+  AddEstimatorFlags(command, &flags->estimator);
+  AddBudgetFlags(command, &flags->budget, /*with_k=*/true);
+  command.Group("Output");
+  command.Integer("progress_interval_ms", &flags->progress_interval_ms, 1,
+                  "Milliseconds between progress events (the server takes "
+                  ">= 10; default 500)");
+  command.Bool("action_names", &flags->action_names,
+               "Repeat the action names in every solution "
+               "(include_action_names; they are in the summary anyway)");
+  AddSvgFlag(command, &flags->svg);
+}
+
 // Fills the automaton part every planning request shares.
 template <typename Request>
-absl::Status BuildCommon(Request* request) {
-  if (absl::Status s = LoadSpec(request); !s.ok()) return s;
-  if (absl::Status s = ApplyGridFlags(request->mutable_automaton()); !s.ok()) {
+absl::Status BuildCommon(const AutomatonFlags& flags, Request* request,
+                         bool scenarios = false) {
+  if (absl::Status s = LoadSpec(flags, request); !s.ok()) return s;
+  if (absl::Status s = ApplyGridFlags(flags, request->mutable_automaton());
+      !s.ok()) {
     return s;
   }
-  if (!request->has_automaton() && !HasScenarioFlags()) {
+  if (!request->has_automaton() && !scenarios) {
     return absl::InvalidArgumentError(
         "no automaton: give --spec FILE.json, grid flags (--preset, --grid) "
         "or a map (--map, --scen)");
@@ -90,22 +122,19 @@ absl::Status BuildCommon(Request* request) {
 
 // --start_state or --start_cell (one of them; either replaces the spec's).
 template <typename Request>
-absl::Status ApplyStartFlags(Request* request) {
-  absl::StatusOr<std::optional<int>> state = FlagAtLeast(FLAGS_start_state, 0);
-  if (!state.ok()) return state.status();
-  const std::string cell = absl::GetFlag(FLAGS_start_cell);
-  if (state->has_value() && !cell.empty()) {
+absl::Status ApplyStartFlags(const StartFlags& flags, Request* request) {
+  if (flags.start_state.has_value() && !flags.start_cell.empty()) {
     return absl::InvalidArgumentError(
         absl::StrCat("give --start_state or --start_cell, not both (got ",
-                     GivenText("start_state"), " and ", cell, ")"));
+                     GivenText("start_state"), " and ", flags.start_cell, ")"));
   }
-  if (state->has_value()) {
+  if (flags.start_state.has_value()) {
     request->clear_start_cell();
-    request->set_start_state(**state);
-  } else if (!cell.empty()) {
+    request->set_start_state(*flags.start_state);
+  } else if (!flags.start_cell.empty()) {
     request->clear_start_state();
-    if (absl::Status s =
-            ParseCell("start_cell", cell, request->mutable_start_cell());
+    if (absl::Status s = ParseCell("start_cell", flags.start_cell,
+                                   request->mutable_start_cell());
         !s.ok()) {
       return s;
     }
@@ -115,22 +144,21 @@ absl::Status ApplyStartFlags(Request* request) {
 
 // The flags of Cops and Plan requests besides their own.
 template <typename Request>
-absl::Status BuildSearch(Request* request) {
-  if (absl::Status s = BuildCommon(request); !s.ok()) return s;
-  if (absl::Status s = ApplyEstimatorFlags(request->mutable_estimator());
+absl::Status BuildSearch(const SearchFlags& flags, Request* request,
+                         bool scenarios = false) {
+  if (absl::Status s = BuildCommon(flags.automaton, request, scenarios);
       !s.ok()) {
     return s;
   }
-  if (absl::Status s = ApplyBudgetFlags(request->mutable_budget()); !s.ok()) {
+  ApplyEstimatorFlags(flags.estimator, request->mutable_estimator());
+  ApplyBudgetFlags(flags.budget, request->mutable_budget());
+  if (absl::Status s = ApplyStartFlags(flags.start, request); !s.ok()) {
     return s;
   }
-  if (absl::Status s = ApplyStartFlags(request); !s.ok()) return s;
-  absl::StatusOr<std::optional<int>> interval =
-      FlagAtLeast(FLAGS_progress_interval_ms, 1);
-  if (!interval.ok()) return interval.status();
-  if (interval->has_value()) request->set_progress_interval_ms(**interval);
-  if (absl::GetFlag(FLAGS_action_names))
-    request->set_include_action_names(true);
+  if (flags.progress_interval_ms) {
+    request->set_progress_interval_ms(*flags.progress_interval_ms);
+  }
+  if (flags.action_names) request->set_include_action_names(true);
   return absl::OkStatus();
 }
 
@@ -175,7 +203,7 @@ std::string AtCell(bool has_cell, const v1::Cell& cell) {
 // its solutions are printed, then (text) a note on stderr says which budget
 // stopped it, and the exit status is 0.
 template <typename Response>
-int ConsumeSearch(grpc::ClientContext& context,
+int ConsumeSearch(const std::string& svg, grpc::ClientContext& context,
                   grpc::ClientReader<Response>* reader) {
   Response event;
   std::vector<v1::Solution> found;
@@ -242,7 +270,6 @@ int ConsumeSearch(grpc::ClientContext& context,
     }
     std::fflush(stdout);
   }
-  const std::string svg = absl::GetFlag(FLAGS_svg);
   if (has_summary && !svg.empty() && summary.has_grid()) {
     std::vector<Path> paths;
     std::vector<std::string> titles;
@@ -303,19 +330,17 @@ void PrintValues(const google::protobuf::RepeatedField<double>& values,
   }
 }
 
-}  // namespace
-
-int RunSolve(const std::vector<std::string>& args) {
+int RunSolve(const SolveFlags& flags, const std::vector<std::string>& args) {
   if (!args.empty()) return UsageError("solve takes no arguments");
   v1::SolveOptimalRequest request;
-  if (absl::Status s = BuildCommon(&request); !s.ok()) {
+  if (absl::Status s = BuildCommon(flags.automaton, &request); !s.ok()) {
     return UsageError(std::string(s.message()));
   }
-  if (absl::Status s = ApplyStartFlags(&request); !s.ok()) {
+  if (absl::Status s = ApplyStartFlags(flags.start, &request); !s.ok()) {
     return UsageError(std::string(s.message()));
   }
-  const std::string svg = absl::GetFlag(FLAGS_svg);
-  request.set_include_values(absl::GetFlag(FLAGS_values) || !svg.empty());
+  const std::string& svg = flags.svg;
+  request.set_include_values(flags.values || !svg.empty());
   auto stub = v1::Planner::NewStub(MakeChannel());
   grpc::ClientContext context;
   SetDeadline(context);
@@ -341,7 +366,7 @@ int RunSolve(const std::vector<std::string>& args) {
           response.value(),
           static_cast<unsigned long long>(response.optimal_sequences()));
     }
-    if (absl::GetFlag(FLAGS_values)) {
+    if (flags.values) {
       PrintValues(response.values(), response.state_cells());
     }
   }
@@ -357,20 +382,22 @@ int RunSolve(const std::vector<std::string>& args) {
   return kExitOk;
 }
 
-int RunCops(const std::vector<std::string>& args) {
+int RunCops(const CopsFlags& flags, const std::vector<std::string>& args) {
   if (!args.empty()) return UsageError("cops takes no arguments");
   v1::CopsRequest request;
-  if (absl::Status s = BuildSearch(&request); !s.ok()) {
+  const ScenarioFlags& scenarios = flags.scenarios;
+  if (absl::Status s = BuildSearch(flags, &request, scenarios.given());
+      !s.ok()) {
     return UsageError(std::string(s.message()));
   }
-  if (absl::GetFlag(FLAGS_bfs_path)) request.set_include_bfs_path(true);
+  if (flags.bfs_path) request.set_include_bfs_path(true);
   std::vector<ScenarioProblem> problems;
-  if (HasScenarioFlags()) {
+  if (scenarios.given()) {
     absl::StatusOr<std::vector<ScenarioProblem>> loaded =
-        LoadScenarioProblems();
+        LoadScenarioProblems(scenarios, flags.automaton);
     if (!loaded.ok()) return UsageError(std::string(loaded.status().message()));
     problems = *std::move(loaded);
-    if (SingleScenario()) {
+    if (scenarios.single()) {
       ApplyScenario(problems[0], &request);
       // The point of a scenario: the simplest paths next to a plain BFS's.
       if (!request.automaton().grid().has_horizon()) {
@@ -378,18 +405,15 @@ int RunCops(const std::vector<std::string>& args) {
       }
     }
   }
-  const std::string mode = absl::GetFlag(FLAGS_mode);
+  const std::string& mode = flags.mode;
   if (mode == "paper" ||
       (mode.empty() && request.mode() == v1::COPS_MODE_UNSPECIFIED)) {
     request.set_mode(v1::COPS_MODE_PAPER);
   } else if (mode == "exact") {
     request.set_mode(v1::COPS_MODE_EXACT);
-  } else if (!mode.empty()) {
-    return UsageError(
-        std::string(FlagError("mode", "paper or exact").message()));
   }
-  if (HasScenarioFlags() && !SingleScenario()) {
-    if (!absl::GetFlag(FLAGS_svg).empty()) {
+  if (scenarios.given() && !scenarios.single()) {
+    if (!flags.svg.empty()) {
       return UsageError(
           "--svg draws one search: give --scen_index with it, not a batch");
     }
@@ -403,46 +427,34 @@ int RunCops(const std::vector<std::string>& args) {
   grpc::ClientContext context;
   SetDeadline(context);
   auto reader = stub->Cops(&context, request);
-  return ConsumeSearch(context, reader.get());
+  return ConsumeSearch(flags.svg, context, reader.get());
 }
 
-int RunPlan(const std::vector<std::string>& args) {
+int RunPlan(const PlanFlags& flags, const std::vector<std::string>& args) {
   if (!args.empty()) return UsageError("plan takes no arguments");
   v1::PlanRequest request;
-  if (absl::Status s = BuildSearch(&request); !s.ok()) {
+  if (absl::Status s = BuildSearch(flags, &request); !s.ok()) {
     return UsageError(std::string(s.message()));
   }
-  absl::StatusOr<std::optional<double>> beta = FlagAtLeast(FLAGS_beta, 0.0);
-  if (!beta.ok()) return UsageError(std::string(beta.status().message()));
-  if (beta->has_value()) request.set_beta(**beta);
+  if (flags.beta) request.set_beta(*flags.beta);
   auto stub = v1::Planner::NewStub(MakeChannel());
   grpc::ClientContext context;
   SetDeadline(context);
   auto reader = stub->Plan(&context, request);
-  return ConsumeSearch(context, reader.get());
+  return ConsumeSearch(flags.svg, context, reader.get());
 }
 
-int RunScap(const std::vector<std::string>& args) {
+int RunScap(const ScapFlags& flags, const std::vector<std::string>& args) {
   if (!args.empty()) return UsageError("scap takes no arguments");
   v1::ScapRequest request;
-  if (absl::Status s = BuildCommon(&request); !s.ok()) {
+  if (absl::Status s = BuildCommon(flags.automaton, &request); !s.ok()) {
     return UsageError(std::string(s.message()));
   }
-  if (absl::Status s = ApplyEstimatorFlags(request.mutable_estimator());
-      !s.ok()) {
-    return UsageError(std::string(s.message()));
-  }
-  if (absl::Status s = ApplyBudgetFlags(request.mutable_budget()); !s.ok()) {
-    return UsageError(std::string(s.message()));
-  }
-  absl::StatusOr<std::optional<int>> stage_length =
-      FlagAtLeast(FLAGS_stage_length, 1);
-  if (!stage_length.ok()) {
-    return UsageError(std::string(stage_length.status().message()));
-  }
-  if (stage_length->has_value()) request.set_stage_length(**stage_length);
-  const std::string limits = absl::GetFlag(FLAGS_limits);
-  const std::string betas = absl::GetFlag(FLAGS_betas);
+  ApplyEstimatorFlags(flags.estimator, request.mutable_estimator());
+  ApplyBudgetFlags(flags.budget, request.mutable_budget());
+  if (flags.stage_length) request.set_stage_length(*flags.stage_length);
+  const std::string& limits = flags.limits;
+  const std::string& betas = flags.betas;
   if (!limits.empty() && !betas.empty()) {
     return UsageError("give --limits (hard) or --betas (soft), not both");
   }
@@ -459,10 +471,9 @@ int RunScap(const std::vector<std::string>& args) {
     soft->clear_betas();
     for (double v : *values) soft->add_betas(v);
   }
-  const std::string method = absl::GetFlag(FLAGS_method);
-  absl::StatusOr<std::optional<double>> margin = FlagAtLeast(FLAGS_margin, 0.0);
-  if (!margin.ok()) return UsageError(std::string(margin.status().message()));
-  if ((!method.empty() || margin->has_value()) && !request.has_hard()) {
+  const std::string& method = flags.method;
+  const std::optional<double>& margin = flags.margin;
+  if ((!method.empty() || margin.has_value()) && !request.has_hard()) {
     return UsageError(
         "--method and --margin set hard limits' options: give --limits (or a "
         "--spec with hard)");
@@ -471,22 +482,19 @@ int RunScap(const std::vector<std::string>& args) {
     request.mutable_hard()->set_method(v1::ADMISSIBLE_METHOD_SEARCH);
   } else if (method == "enumerate") {
     request.mutable_hard()->set_method(v1::ADMISSIBLE_METHOD_ENUMERATE);
-  } else if (!method.empty()) {
-    return UsageError(
-        std::string(FlagError("method", "enumerate or search").message()));
   }
-  if (margin->has_value()) request.mutable_hard()->set_margin(**margin);
-  if (!absl::GetFlag(FLAGS_starts).empty()) {
+  if (margin.has_value()) request.mutable_hard()->set_margin(*margin);
+  if (!flags.starts.empty()) {
     absl::StatusOr<std::vector<v1::Cell>> cells =
-        ParseCells("starts", absl::GetFlag(FLAGS_starts));
+        ParseCells("starts", flags.starts);
     if (!cells.ok()) return UsageError(std::string(cells.status().message()));
     request.clear_start_states();
     request.clear_start_cells();
     for (const v1::Cell& c : *cells) *request.add_start_cells() = c;
   }
-  if (absl::GetFlag(FLAGS_action_names)) request.set_include_action_names(true);
-  const bool svg = !absl::GetFlag(FLAGS_svg).empty();
-  request.set_include_values(absl::GetFlag(FLAGS_values) || svg);
+  if (flags.action_names) request.set_include_action_names(true);
+  const bool svg = !flags.svg.empty();
+  request.set_include_values(flags.values || svg);
   auto stub = v1::Planner::NewStub(MakeChannel());
   grpc::ClientContext context;
   SetDeadline(context);
@@ -543,7 +551,7 @@ int RunScap(const std::vector<std::string>& args) {
     }
     if (!sizes.empty()) std::printf("|A_k| per stage:%s\n", sizes.c_str());
     std::printf("solved in %.3f s\n", result.elapsed_seconds());
-    if (absl::GetFlag(FLAGS_values)) {
+    if (flags.values) {
       PrintValues(result.values(), result.state_cells());
     }
   }
@@ -552,13 +560,82 @@ int RunScap(const std::vector<std::string>& args) {
     const std::string title = limits.empty()
                                   ? absl::StrCat("SCAP soft, beta ", betas)
                                   : absl::StrCat("SCAP hard, L = ", limits);
-    if (!WriteFile(absl::GetFlag(FLAGS_svg),
+    if (!WriteFile(flags.svg,
                    SvgHeatMap(result.grid(), values, result.state_cells(),
                               paths, labels, title))) {
-      return UsageError("cannot write --svg " + absl::GetFlag(FLAGS_svg));
+      return UsageError("cannot write --svg " + flags.svg);
     }
   }
   return kExitOk;
+}
+
+}  // namespace
+
+void AddSolveCommand(CommandLine& line) {
+  Command& command =
+      line.Add("solve", "Optimal value and number of optimal sequences (DP)");
+  SolveFlags* flags = command.Runs(RunSolve);
+  AddAutomatonFlags(command, &flags->automaton);
+  AddStartFlags(command, &flags->start);
+  command.Group("Output");
+  command.Bool("values", &flags->values,
+               "V_0 of every state (with its cell in a grid world)");
+  AddSvgFlag(command, &flags->svg);
+}
+
+void AddCopsCommand(CommandLine& line) {
+  Command& command =
+      line.Add("cops", "Stream low-complexity optimal sequences (COPS)");
+  CopsFlags* flags = command.Runs(RunCops);
+  AddSearchFlags(command, flags);
+  command.Group("COPS");
+  command.Choice("mode", &flags->mode, {"paper", "exact"}, "paper or exact",
+                 "paper or exact (default: the spec's mode, else paper)");
+  command.Bool("bfs_path", &flags->bfs_path,
+               "Also return the path a plain breadth-first search finds "
+               "(include_bfs_path; grid worlds with the default horizon)");
+  AddScenarioFlags(command, &flags->scenarios);
+}
+
+void AddPlanCommand(CommandLine& line) {
+  Command& command =
+      line.Add("plan", "Stream sequences by reward - beta * complexity");
+  PlanFlags* flags = command.Runs(RunPlan);
+  AddSearchFlags(command, flags);
+  command.Group("Objective");
+  command.Number("beta", &flags->beta, 0.0,
+                 "Bits of complexity worth one unit of reward (default 0)");
+}
+
+void AddScapCommand(CommandLine& line) {
+  Command& command =
+      line.Add("scap", "Stage-wise complexity-limited plans and values (SCAP)");
+  ScapFlags* flags = command.Runs(RunScap);
+  AddAutomatonFlags(command, &flags->automaton);
+  AddEstimatorFlags(command, &flags->estimator);
+  AddBudgetFlags(command, &flags->budget, /*with_k=*/false);
+  command.Group("SCAP");
+  command.Integer("stage_length", &flags->stage_length, 1,
+                  "Actions per stage (default 12)");
+  command.Text("limits", &flags->limits,
+               "Hard: complexity limit per stage, one or one per stage "
+               "(comma-separated; inf for none)");
+  command.Text("betas", &flags->betas,
+               "Soft: penalty per stage, one or one per stage");
+  command.Choice("method", &flags->method, {"enumerate", "search"},
+                 "enumerate or search",
+                 "Hard: enumerate or search (default enumerate)");
+  command.Number("margin", &flags->margin, 0.0,
+                 "Hard, search: margin delta (default 2)");
+  command.Text("starts", &flags->starts,
+               "Start cells X,Y;X,Y;... of a grid world to extract plans "
+               "from");
+  command.Group("Output");
+  command.Bool("values", &flags->values,
+               "V_0 of every state (with its cell in a grid world)");
+  command.Bool("action_names", &flags->action_names,
+               "Repeat the action names in every plan (include_action_names)");
+  AddSvgFlag(command, &flags->svg);
 }
 
 }  // namespace kplan::client

@@ -5,110 +5,85 @@
 #include <optional>
 #include <sstream>
 
-#include "absl/flags/flag.h"
 #include "absl/strings/escaping.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
-#include "client/command_line.h"
 #include "google/protobuf/util/json_util.h"
 
-ABSL_FLAG(std::string, estimator, "",
-          "complexity, cops, plan, scap, loadtest: bdm or lz76 (default bdm)");
-ABSL_FLAG(std::string, table, "",
-          "complexity, cops, plan, scap, loadtest: CTM table name (see kplan "
-          "tables)");
-ABSL_FLAG(std::string, partition, "",
-          "ignore, recursive or correlated (default recursive)");
-ABSL_FLAG(std::optional<int>, block, std::nullopt,
-          "Block length >= 1 (default: 12 or the table's max)");
-ABSL_FLAG(std::optional<int>, min_length, std::nullopt,
-          "recursive: shortest tail kept, >= 1 (default 2)");
-ABSL_FLAG(std::optional<int>, shift, std::nullopt,
-          "correlated: distance between blocks, >= 1 (default 1)");
-
-ABSL_FLAG(std::string, spec, "",
-          "solve, cops, plan, scap, loadtest: JSON file with the request "
-          "message (protobuf JSON mapping); flags override its fields");
-ABSL_FLAG(std::string, preset, "",
-          "Grid world (solve, cops, plan, scap, loadtest): eval1, "
-          "eval2-corner or eval2-center");
-ABSL_FLAG(std::optional<int>, grid, std::nullopt, "An N x N room, N >= 1");
-ABSL_FLAG(std::optional<int>, width, std::nullopt,
-          "Room width >= 1 (instead of --grid)");
-ABSL_FLAG(std::optional<int>, height, std::nullopt,
-          "Room height >= 1 (instead of --grid)");
-ABSL_FLAG(std::optional<int>, actions, std::nullopt,
-          "Robot actions: 4, 5, 8 or 9 (default 5)");
-ABSL_FLAG(std::string, goal, "",
-          "corner, center (placed by the server in the room it builds) or "
-          "X,Y (1-based)");
-ABSL_FLAG(std::string, start, "", "Start cell X,Y of the room (default 1,1)");
-ABSL_FLAG(std::string, obstacles, "", "Obstacle cells: X,Y;X,Y;...");
-ABSL_FLAG(std::optional<int>, horizon, std::nullopt,
-          "Horizon T >= 0 (actions a_0..a_T); default for a room without a "
-          "preset (a --map too): the shortest path's moves - 1");
-ABSL_FLAG(std::string, map, "",
-          "A MovingAI .map file: the room's size and blocked cells (with "
-          "--start X,Y and --goal X,Y, 1-based, x = column, y = row)");
-
-ABSL_FLAG(std::optional<int64_t>, k, std::nullopt,
-          "cops, plan, loadtest: sequences to find, >= 1 (default 30)");
-ABSL_FLAG(std::optional<int64_t>, max_nodes, std::nullopt,
-          "cops, plan, scap, loadtest: node expansion budget >= 1 (default: "
-          "server cap)");
-ABSL_FLAG(std::optional<int64_t>, max_memory_bytes, std::nullopt,
-          "cops, plan, scap, loadtest: search memory budget in bytes, >= 1 "
-          "(default: server cap)");
-
 namespace kplan::client {
-namespace {
 
-// Sets `*out` from an optional int flag that must be >= min.
-template <typename T, typename Setter>
-absl::Status SetIfGiven(const absl::Flag<std::optional<T>>& flag, T min,
-                        Setter set) {
-  absl::StatusOr<std::optional<T>> value = FlagAtLeast(flag, min);
-  if (!value.ok()) return value.status();
-  if (value->has_value()) set(**value);
-  return absl::OkStatus();
+void AddEstimatorFlags(Command& command, EstimatorFlags* flags) {
+  command.Group("Estimator");
+  command.Choice("estimator", &flags->estimator, {"bdm", "lz76"}, "bdm or lz76",
+                 "bdm or lz76 (default bdm)");
+  command.Text("table", &flags->table, "CTM table name (see kplan tables)");
+  command.Choice("partition", &flags->partition,
+                 {"ignore", "recursive", "correlated"},
+                 "ignore, recursive or correlated",
+                 "How BDM splits a sequence into blocks (default recursive)");
+  command.Integer("block", &flags->block, 1,
+                  "Block length (default: 12 or the table's max)");
+  command.Integer("min_length", &flags->min_length, 1,
+                  "recursive: shortest tail kept (default 2)");
+  command.Integer("shift", &flags->shift, 1,
+                  "correlated: distance between blocks (default 1)");
 }
 
-}  // namespace
-
-absl::Status ApplyEstimatorFlags(v1::Estimator* e) {
-  const std::string kind = absl::GetFlag(FLAGS_estimator);
-  if (kind == "bdm") {
-    e->set_kind(v1::ESTIMATOR_KIND_BDM);
-  } else if (kind == "lz76") {
-    e->set_kind(v1::ESTIMATOR_KIND_LZ76);
-  } else if (!kind.empty()) {
-    return FlagError("estimator", "bdm or lz76");
-  }
-  if (!absl::GetFlag(FLAGS_table).empty()) {
-    e->set_table(absl::GetFlag(FLAGS_table));
-  }
-  const std::string partition = absl::GetFlag(FLAGS_partition);
-  if (partition == "ignore") {
-    e->set_partition(v1::PARTITION_IGNORE);
-  } else if (partition == "recursive") {
+void ApplyEstimatorFlags(const EstimatorFlags& flags, v1::Estimator* e) {
+  if (flags.estimator == "bdm") e->set_kind(v1::ESTIMATOR_KIND_BDM);
+  if (flags.estimator == "lz76") e->set_kind(v1::ESTIMATOR_KIND_LZ76);
+  if (!flags.table.empty()) e->set_table(flags.table);
+  if (flags.partition == "ignore") e->set_partition(v1::PARTITION_IGNORE);
+  if (flags.partition == "recursive") {
     e->set_partition(v1::PARTITION_RECURSIVE);
-  } else if (partition == "correlated") {
+  }
+  if (flags.partition == "correlated") {
     e->set_partition(v1::PARTITION_CORRELATED);
-  } else if (!partition.empty()) {
-    return FlagError("partition", "ignore, recursive or correlated");
   }
-  if (absl::Status s =
-          SetIfGiven(FLAGS_block, 1, [e](int v) { e->set_block(v); });
-      !s.ok()) {
-    return s;
+  if (flags.block) e->set_block(*flags.block);
+  if (flags.min_length) e->set_min_length(*flags.min_length);
+  if (flags.shift) e->set_shift(*flags.shift);
+}
+
+void AddAutomatonFlags(Command& command, AutomatonFlags* flags) {
+  command.Group("Automaton");
+  command.Text("spec", &flags->spec,
+               "JSON file with the request message (protobuf JSON mapping); "
+               "flags override its fields");
+  command.Choice("preset", &flags->preset,
+                 {"eval1", "eval2-corner", "eval2-center"},
+                 "eval1, eval2-corner or eval2-center",
+                 "Grid world preset of the paper's evaluation");
+  command.Integer("grid", &flags->grid, 1, "An N x N room");
+  command.Integer("width", &flags->width, 1, "Room width (instead of --grid)");
+  command.Integer("height", &flags->height, 1,
+                  "Room height (instead of --grid)");
+  command.Choice("actions", &flags->actions, {"4", "5", "8", "9"},
+                 "4, 5, 8 or 9", "Robot actions: 4, 5, 8 or 9 (default 5)");
+  command.Text("goal", &flags->goal,
+               "corner, center (placed by the server in the room it builds) "
+               "or X,Y (1-based)");
+  command.Text("start", &flags->start,
+               "Start cell X,Y of the room (default 1,1)");
+  command.Text("obstacles", &flags->obstacles, "Obstacle cells: X,Y;X,Y;...");
+  command.Integer("horizon", &flags->horizon, 0,
+                  "Horizon T (actions a_0..a_T); default for a room without "
+                  "a preset (a --map too): the shortest path's moves - 1");
+  command.Text("map", &flags->map,
+               "A MovingAI .map file: the room's size and blocked cells (with "
+               "--start X,Y and --goal X,Y, 1-based, x = column, y = row)");
+}
+
+void AddBudgetFlags(Command& command, BudgetFlags* flags, bool with_k) {
+  command.Group("Search budget");
+  if (with_k) {
+    command.Integer("k", &flags->k, 1, "Sequences to find (default 30)");
   }
-  if (absl::Status s =
-          SetIfGiven(FLAGS_min_length, 1, [e](int v) { e->set_min_length(v); });
-      !s.ok()) {
-    return s;
-  }
-  return SetIfGiven(FLAGS_shift, 1, [e](int v) { e->set_shift(v); });
+  command.Integer("max_nodes", &flags->max_nodes, 1,
+                  "Node expansion budget (default: the server's cap)");
+  command.Integer("max_memory_bytes", &flags->max_memory_bytes, 1,
+                  "Search memory budget in bytes (default: the server's cap)");
 }
 
 absl::Status ParseCell(absl::string_view flag, absl::string_view text,
@@ -143,95 +118,63 @@ absl::StatusOr<std::vector<v1::Cell>> ParseCells(absl::string_view flag,
   return cells;
 }
 
-absl::Status ApplyGridFlags(v1::Automaton* automaton) {
-  const std::string preset = absl::GetFlag(FLAGS_preset);
-  const bool any = !preset.empty() || absl::GetFlag(FLAGS_grid).has_value() ||
-                   absl::GetFlag(FLAGS_width).has_value() ||
-                   absl::GetFlag(FLAGS_height).has_value() ||
-                   absl::GetFlag(FLAGS_actions).has_value() ||
-                   !absl::GetFlag(FLAGS_goal).empty() ||
-                   !absl::GetFlag(FLAGS_start).empty() ||
-                   !absl::GetFlag(FLAGS_obstacles).empty() ||
-                   !absl::GetFlag(FLAGS_map).empty() ||
-                   absl::GetFlag(FLAGS_horizon).has_value();
+absl::Status ApplyGridFlags(const AutomatonFlags& flags,
+                            v1::Automaton* automaton) {
+  const bool any =
+      !flags.preset.empty() || flags.grid || flags.width || flags.height ||
+      !flags.actions.empty() || !flags.goal.empty() || !flags.start.empty() ||
+      !flags.obstacles.empty() || !flags.map.empty() || flags.horizon;
   if (!any) return absl::OkStatus();
   v1::GridWorld* grid = automaton->mutable_grid();
-  if (preset == "eval1") {
-    grid->set_preset(v1::GRID_PRESET_EVAL1);
-  } else if (preset == "eval2-corner") {
+  if (flags.preset == "eval1") grid->set_preset(v1::GRID_PRESET_EVAL1);
+  if (flags.preset == "eval2-corner") {
     grid->set_preset(v1::GRID_PRESET_EVAL2_CORNER);
-  } else if (preset == "eval2-center") {
+  }
+  if (flags.preset == "eval2-center") {
     grid->set_preset(v1::GRID_PRESET_EVAL2_CENTER);
-  } else if (!preset.empty()) {
-    return FlagError("preset", "eval1, eval2-corner or eval2-center");
   }
-  if (absl::Status s =
-          SetIfGiven(FLAGS_grid, 1, [grid](int v) { grid->set_size(v); });
-      !s.ok()) {
-    return s;
-  }
-  if (absl::Status s =
-          SetIfGiven(FLAGS_width, 1, [grid](int v) { grid->set_width(v); });
-      !s.ok()) {
-    return s;
-  }
-  if (absl::Status s =
-          SetIfGiven(FLAGS_height, 1, [grid](int v) { grid->set_height(v); });
-      !s.ok()) {
-    return s;
-  }
-  if (const std::optional<int> actions = absl::GetFlag(FLAGS_actions)) {
-    switch (*actions) {
-      case 4:
-        grid->set_actions(v1::GRID_ACTION_SET_FOUR);
-        break;
-      case 5:
-        grid->set_actions(v1::GRID_ACTION_SET_FIVE);
-        break;
-      case 8:
-        grid->set_actions(v1::GRID_ACTION_SET_EIGHT);
-        break;
-      case 9:
-        grid->set_actions(v1::GRID_ACTION_SET_NINE);
-        break;
-      default:
-        return FlagError("actions", "4, 5, 8 or 9");
-    }
-  }
-  const std::string goal = absl::GetFlag(FLAGS_goal);
-  if (goal == "corner" || goal == "center") {
+  if (flags.grid) grid->set_size(*flags.grid);
+  if (flags.width) grid->set_width(*flags.width);
+  if (flags.height) grid->set_height(*flags.height);
+  if (flags.actions == "4") grid->set_actions(v1::GRID_ACTION_SET_FOUR);
+  if (flags.actions == "5") grid->set_actions(v1::GRID_ACTION_SET_FIVE);
+  if (flags.actions == "8") grid->set_actions(v1::GRID_ACTION_SET_EIGHT);
+  if (flags.actions == "9") grid->set_actions(v1::GRID_ACTION_SET_NINE);
+  if (flags.goal == "corner" || flags.goal == "center") {
     // The server places it in the room as built (a preset's size, too).
     grid->clear_goals();
-    grid->set_goal_position(goal == "corner" ? v1::GRID_GOAL_POSITION_CORNER
-                                             : v1::GRID_GOAL_POSITION_CENTER);
-  } else if (!goal.empty()) {
+    grid->set_goal_position(flags.goal == "corner"
+                                ? v1::GRID_GOAL_POSITION_CORNER
+                                : v1::GRID_GOAL_POSITION_CENTER);
+  } else if (!flags.goal.empty()) {
     grid->clear_goals();
     grid->clear_goal_position();
-    if (absl::Status s = ParseCell("goal", goal, grid->add_goals()); !s.ok()) {
+    if (absl::Status s = ParseCell("goal", flags.goal, grid->add_goals());
+        !s.ok()) {
       return absl::InvalidArgumentError(
           absl::StrCat(s.message(), "; or corner or center"));
     }
   }
-  if (!absl::GetFlag(FLAGS_start).empty()) {
-    if (absl::Status s = ParseCell("start", absl::GetFlag(FLAGS_start),
-                                   grid->mutable_start());
+  if (!flags.start.empty()) {
+    if (absl::Status s = ParseCell("start", flags.start, grid->mutable_start());
         !s.ok()) {
       return s;
     }
   }
-  if (const std::string path = absl::GetFlag(FLAGS_map); !path.empty()) {
-    absl::StatusOr<std::string> text = ReadMapFile(path);
+  if (!flags.map.empty()) {
+    absl::StatusOr<std::string> text = ReadMapFile(flags.map);
     if (!text.ok()) return text.status();
     grid->set_map(*std::move(text));
   }
-  if (!absl::GetFlag(FLAGS_obstacles).empty()) {
+  if (!flags.obstacles.empty()) {
     absl::StatusOr<std::vector<v1::Cell>> cells =
-        ParseCells("obstacles", absl::GetFlag(FLAGS_obstacles));
+        ParseCells("obstacles", flags.obstacles);
     if (!cells.ok()) return cells.status();
     grid->clear_obstacles();
     for (const v1::Cell& c : *cells) *grid->add_obstacles() = c;
   }
-  return SetIfGiven(FLAGS_horizon, 0, [grid](int v) { grid->set_horizon(v); });
+  if (flags.horizon) grid->set_horizon(*flags.horizon);
+  return absl::OkStatus();
 }
 
 absl::StatusOr<std::string> ReadMapFile(const std::string& path) {
@@ -245,25 +188,17 @@ absl::StatusOr<std::string> ReadMapFile(const std::string& path) {
   return ss.str();
 }
 
-absl::Status ApplyBudgetFlags(v1::SearchBudget* budget) {
-  if (absl::Status s =
-          SetIfGiven(FLAGS_k, int64_t{1},
-                     [budget](int64_t v) { budget->set_max_results(v); });
-      !s.ok()) {
-    return s;
+void ApplyBudgetFlags(const BudgetFlags& flags, v1::SearchBudget* budget) {
+  if (flags.k) budget->set_max_results(*flags.k);
+  if (flags.max_nodes) budget->set_max_nodes(*flags.max_nodes);
+  if (flags.max_memory_bytes) {
+    budget->set_max_memory_bytes(*flags.max_memory_bytes);
   }
-  if (absl::Status s =
-          SetIfGiven(FLAGS_max_nodes, int64_t{1},
-                     [budget](int64_t v) { budget->set_max_nodes(v); });
-      !s.ok()) {
-    return s;
-  }
-  return SetIfGiven(FLAGS_max_memory_bytes, int64_t{1},
-                    [budget](int64_t v) { budget->set_max_memory_bytes(v); });
 }
 
-absl::Status LoadSpec(google::protobuf::Message* request) {
-  const std::string path = absl::GetFlag(FLAGS_spec);
+absl::Status LoadSpec(const AutomatonFlags& flags,
+                      google::protobuf::Message* request) {
+  const std::string& path = flags.spec;
   if (path.empty()) return absl::OkStatus();
   std::ifstream in(path);
   if (!in) {

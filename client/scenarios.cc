@@ -3,37 +3,22 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <optional>
 #include <sstream>
 
-#include "absl/flags/declare.h"
-#include "absl/flags/flag.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
 #include "client/channel.h"
-#include "client/command_line.h"
 #include "client/output.h"
 #include "client/render.h"
 #include "client/request_flags.h"
 #include "core/maps/grid_paths.h"
 #include "kplan/v1/cli.pb.h"
 #include "kplan/v1/planner.grpc.pb.h"
-
-ABSL_FLAG(std::string, scen, "",
-          "cops: a MovingAI .scen file; plans --scen_index I, or every "
-          "problem (--scen_range A:B) with one line per problem");
-ABSL_FLAG(std::optional<int64_t>, scen_index, std::nullopt,
-          "cops --scen: the problem to plan, 0-based in file order");
-ABSL_FLAG(std::string, scen_range, "",
-          "cops --scen: problems A <= i < B to run (A:B, either may be "
-          "empty)");
-
-ABSL_DECLARE_FLAG(std::string, start);
-ABSL_DECLARE_FLAG(std::string, goal);
-ABSL_DECLARE_FLAG(std::string, map);
 
 namespace kplan::client {
 namespace {
@@ -52,9 +37,10 @@ absl::StatusOr<std::string> ReadFile(const std::string& path,
 }
 
 // [begin, end) from --scen_index / --scen_range over `count` problems.
-absl::StatusOr<std::pair<int64_t, int64_t>> SelectedRange(int64_t count) {
-  const std::optional<int64_t> index = absl::GetFlag(FLAGS_scen_index);
-  const std::string range = absl::GetFlag(FLAGS_scen_range);
+absl::StatusOr<std::pair<int64_t, int64_t>> SelectedRange(
+    const ScenarioFlags& flags, int64_t count) {
+  const std::optional<int64_t> index = flags.scen_index;
+  const std::string& range = flags.scen_range;
   if (index.has_value() && !range.empty()) {
     return absl::InvalidArgumentError(
         absl::StrCat("give --scen_index or --scen_range, not both (got ",
@@ -167,14 +153,24 @@ void PrintText(const v1::ScenarioResult& r) {
 
 }  // namespace
 
-bool HasScenarioFlags() { return !absl::GetFlag(FLAGS_scen).empty(); }
+void AddScenarioFlags(Command& command, ScenarioFlags* flags) {
+  command.Group("MovingAI scenarios");
+  command.Text("scen", &flags->scen,
+               "A MovingAI .scen file; plans --scen_index I, or every "
+               "problem (--scen_range A:B) with one line per problem");
+  // Any integer: the range this file allows is checked with the file read.
+  command.Integer("scen_index", &flags->scen_index,
+                  std::numeric_limits<int64_t>::min(),
+                  "--scen: the problem to plan, 0-based in file order");
+  command.Text("scen_range", &flags->scen_range,
+               "--scen: problems A <= i < B to run (A:B, either may be "
+               "empty)");
+}
 
-bool SingleScenario() { return absl::GetFlag(FLAGS_scen_index).has_value(); }
-
-absl::StatusOr<std::vector<ScenarioProblem>> LoadScenarioProblems() {
-  const std::string scen_path = absl::GetFlag(FLAGS_scen);
-  if (!absl::GetFlag(FLAGS_start).empty() ||
-      !absl::GetFlag(FLAGS_goal).empty()) {
+absl::StatusOr<std::vector<ScenarioProblem>> LoadScenarioProblems(
+    const ScenarioFlags& flags, const AutomatonFlags& automaton) {
+  const std::string& scen_path = flags.scen;
+  if (!automaton.start.empty() || !automaton.goal.empty()) {
     return absl::InvalidArgumentError(
         "--scen gives the start and the goal: do not give --start or --goal "
         "too");
@@ -188,9 +184,9 @@ absl::StatusOr<std::vector<ScenarioProblem>> LoadScenarioProblems() {
         absl::StrCat("--scen ", scen_path, ": ", scenarios.status().message()));
   }
   absl::StatusOr<std::pair<int64_t, int64_t>> range =
-      SelectedRange(static_cast<int64_t>(scenarios->size()));
+      SelectedRange(flags, static_cast<int64_t>(scenarios->size()));
   if (!range.ok()) return range.status();
-  const std::string map_flag = absl::GetFlag(FLAGS_map);
+  const std::string& map_flag = automaton.map;
   // Maps by path, read and parsed once: a file usually names one map.
   std::map<std::string, std::pair<std::string, GridMap>> maps;
   std::vector<ScenarioProblem> out;

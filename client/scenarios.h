@@ -7,10 +7,14 @@
 #ifndef KPLAN_CLIENT_SCENARIOS_H_
 #define KPLAN_CLIENT_SCENARIOS_H_
 
+#include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "client/command_line.h"
+#include "client/request_flags.h"
 #include "core/maps/movingai.h"
 #include "kplan/v1/planning.pb.h"
 
@@ -23,16 +27,24 @@ struct ScenarioProblem {
   std::string map_text;
 };
 
-// True when --scen is given.
-bool HasScenarioFlags();
+// --scen, --scen_index, --scen_range.
+struct ScenarioFlags {
+  std::string scen, scen_range;
+  std::optional<int64_t> scen_index;
 
-// The problems --scen, --scen_index and --scen_range select, with their
-// maps read and checked against the sizes the scenario gives.
-// INVALID_ARGUMENT naming the flag or the file's line.
-absl::StatusOr<std::vector<ScenarioProblem>> LoadScenarioProblems();
+  // True when --scen is given.
+  bool given() const { return !scen.empty(); }
+  // True when --scen_index picks a single problem.
+  bool single() const { return scen_index.has_value(); }
+};
+void AddScenarioFlags(Command& command, ScenarioFlags* flags);
 
-// True when --scen_index picks a single problem.
-bool SingleScenario();
+// The problems the flags select, with their maps (--map, else the ones the
+// scenarios name) read and checked against the sizes the scenario gives.
+// INVALID_ARGUMENT naming the flag or the file's line; --start and --goal
+// are refused (the scenario gives them).
+absl::StatusOr<std::vector<ScenarioProblem>> LoadScenarioProblems(
+    const ScenarioFlags& flags, const AutomatonFlags& automaton);
 
 // Sets the request's map, start and goal to the problem's (other grid
 // fields, e.g. --actions, stay as the flags set them).

@@ -8,6 +8,7 @@
 #include "kplan/v1/planner.grpc.pb.h"
 
 namespace kplan::client {
+namespace {
 
 int RunTables(const std::vector<std::string>& args) {
   if (!args.empty()) return UsageError("tables takes no arguments");
@@ -38,6 +39,12 @@ int RunTables(const std::vector<std::string>& args) {
                 provenance.c_str());
   }
   return kExitOk;
+}
+
+}  // namespace
+
+void AddTablesCommand(CommandLine& line) {
+  line.Add("tables", "List the server's CTM tables").Runs(RunTables);
 }
 
 }  // namespace kplan::client

@@ -13,6 +13,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cmath>
@@ -22,6 +23,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -33,7 +35,9 @@
 
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
+#include "absl/flags/reflection.h"
 #include "absl/flags/usage.h"
+#include "absl/flags/usage_config.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
@@ -546,12 +550,65 @@ int Run(Watchdog& watchdog) {
   return 0;
 }
 
+// The flags' source files as shown in help: from the source root
+// ("server/main.cc", "absl/flags/parse.cc"), never a build machine's path.
+std::string SourcePath(absl::string_view file) {
+  for (absl::string_view root : {"absl/", "server/", "core/"}) {
+    if (absl::StartsWith(file, root)) return std::string(file);
+    const size_t at = file.rfind(absl::StrCat("/", root));
+    if (at != absl::string_view::npos) return std::string(file.substr(at + 1));
+  }
+  const size_t slash = file.rfind('/');
+  return std::string(slash == absl::string_view::npos ? file
+                                                      : file.substr(slash + 1));
+}
+
+// --help (the server's flags) and --helpfull (also Abseil's), on stdout with
+// exit status 0: Abseil's own --help exits 1.
+void PrintFlags(bool all) {
+  std::map<std::string, std::vector<const absl::CommandLineFlag*>> by_file;
+  for (const auto& [name, flag] : absl::GetAllFlags()) {
+    const std::string file = flag->Filename();  // normalized: SourcePath
+    if (all || absl::StartsWith(file, "server/")) by_file[file].push_back(flag);
+  }
+  std::printf("kplan-server: %s\n",
+              std::string(absl::ProgramUsageMessage()).c_str());
+  for (auto& [file, flags] : by_file) {
+    std::sort(flags.begin(), flags.end(), [](const auto* a, const auto* b) {
+      return a->Name() < b->Name();
+    });
+    std::printf("\n  Flags from %s:\n", file.c_str());
+    for (const absl::CommandLineFlag* flag : flags) {
+      std::printf("    --%s (%s); default: %s;\n",
+                  std::string(flag->Name()).c_str(), flag->Help().c_str(),
+                  flag->DefaultValue().c_str());
+    }
+  }
+  if (!all) std::printf("\n--helpfull also lists Abseil's flags.\n");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   absl::SetProgramUsageMessage(
       "Serves kplan.v1.Planner.\n  kplan-server [--port=50051] "
       "[--ctm_dir=DIR] [--ctm_tables=FILE,...] [--allow_no_tables]");
+  absl::FlagsUsageConfig usage;
+  usage.contains_help_flags = [](absl::string_view file) {
+    return absl::StartsWith(file, "server/");
+  };
+  usage.contains_helpshort_flags = usage.contains_help_flags;
+  usage.normalize_filename = SourcePath;
+  usage.version_string = [] { return "kplan-server " KPLAN_VERSION "\n"; };
+  absl::SetFlagsUsageConfig(usage);
+  for (int i = 1; i < argc && absl::string_view(argv[i]) != "--"; ++i) {
+    const absl::string_view arg = argv[i];
+    if (arg == "--help" || arg == "-help" || arg == "--helpfull" ||
+        arg == "-helpfull") {
+      PrintFlags(/*all=*/absl::EndsWith(arg, "full"));
+      return 0;
+    }
+  }
   absl::ParseCommandLine(argc, argv);
   // Logs go to stderr; stdout carries only the "listening on" line.
   spdlog::set_default_logger(spdlog::stderr_color_mt("kplan"));

@@ -14,7 +14,7 @@ set -euo pipefail
 BUILD=(
   build-essential cmake pkg-config
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
-  libabsl-dev libspdlog-dev prometheus-cpp-dev
+  libabsl-dev libspdlog-dev prometheus-cpp-dev libcli11-dev
 )
 # python3-venv, -pip, -setuptools and -wheel: the Python caller installs
 # as a package (pip install --no-build-isolation client/python, in a venv).
