@@ -269,12 +269,12 @@ void Command::Bool(const std::string& name, bool* out,
 }
 
 void Command::Args(const std::string& name, const std::string& help) {
+  app_->remove_option(args_);
   const std::string wrapped = Wrapped(help);
-  app_->add_option(name, wrapped)
-      ->expected(0, CLI::detail::expected_max_vector_size)
+  args_ = app_->add_option(name, wrapped);
+  args_->expected(0, CLI::detail::expected_max_vector_size)
       ->allow_extra_args()
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  has_args_ = true;
 }
 
 CommandLine::CommandLine(std::string program, std::string version,
@@ -305,6 +305,13 @@ Command& CommandLine::Add(const std::string& name,
   sub->footer("");  // the program's is about every subcommand
   commands_.push_back(std::unique_ptr<Command>(new Command(this, sub, name)));
   Command& command = *commands_.back();
+  // Positional arguments, also those after "--", are the subcommand's (a
+  // subcommand that takes none says so): hidden until Args names them.
+  command.args_ = sub->add_option("args")
+                      ->expected(0, CLI::detail::expected_max_vector_size)
+                      ->allow_extra_args()
+                      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+                      ->group("");
   AddCommonFlags(command);
   command.Group("");
   return command;
@@ -444,8 +451,19 @@ std::vector<std::string> CommandLine::Apply(const Command* command) {
 absl::StatusOr<CommandLine::Parsed> CommandLine::Parse(int argc, char** argv) {
   Parsed parsed;
   std::vector<std::string> errors;
+  // "--" ends the flags: what follows is the subcommand's arguments as
+  // they are (CLI11 would hand them back to the program when the
+  // subcommand's positional arguments are optional).
+  std::vector<std::string> flags(argv + std::min(argc, 1), argv + argc);
+  std::vector<std::string> after_dashes;
+  if (auto dashes = std::find(flags.begin(), flags.end(), "--");
+      dashes != flags.end()) {
+    after_dashes.assign(dashes + 1, flags.end());
+    flags.erase(dashes, flags.end());
+  }
+  std::reverse(flags.begin(), flags.end());  // CLI11 parses from the back
   try {
-    app_->parse(argc, argv);
+    app_->parse(flags);
   } catch (const CLI::CallForHelp&) {
     std::cout << app_->help();  // the subcommand's, if one was given
     parsed.printed = true;
@@ -475,11 +493,8 @@ absl::StatusOr<CommandLine::Parsed> CommandLine::Parse(int argc, char** argv) {
   errors.insert(errors.end(), found.begin(), found.end());
   SetJsonl(common_.format != "text");
   std::vector<std::string> stray;  // positionals before the subcommand
-  bool positional_only = false;    // after "--"
   for (const std::string& arg : app_->remaining()) {
-    if (!positional_only && arg == "--") {
-      positional_only = true;
-    } else if (!positional_only && arg.size() > 1 && arg[0] == '-') {
+    if (arg.size() > 1 && arg[0] == '-') {
       errors.push_back(Unknown(arg, command));
     } else {
       stray.push_back(arg);
@@ -493,22 +508,22 @@ absl::StatusOr<CommandLine::Parsed> CommandLine::Parse(int argc, char** argv) {
                            option->results().end());
       }
     }
-    positional_only = false;
     for (const std::string& arg : command->app_->remaining()) {
-      if (!positional_only && arg == "--") {
-        positional_only = true;
-      } else if (!positional_only && arg.size() > 1 && arg[0] == '-') {
+      if (arg.size() > 1 && arg[0] == '-') {
         errors.push_back(Unknown(arg, command));
       } else {
         parsed.args.push_back(arg);
       }
     }
+    parsed.args.insert(parsed.args.end(), after_dashes.begin(),
+                       after_dashes.end());
     for (const std::string& arg : stray) {
       errors.push_back(absl::StrCat("unexpected argument ", Quoted(arg),
                                     " before the subcommand ", command->name_));
     }
-  } else if (!stray.empty()) {
-    errors.push_back(absl::StrCat("unknown subcommand ", Quoted(stray[0]),
+  } else if (!stray.empty() || !after_dashes.empty()) {
+    const std::string& first = stray.empty() ? after_dashes[0] : stray[0];
+    errors.push_back(absl::StrCat("unknown subcommand ", Quoted(first),
                                   "; run ", program_, " --help"));
   } else if (errors.empty()) {
     errors.push_back(absl::StrCat("no subcommand: ", program_,

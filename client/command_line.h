@@ -106,7 +106,7 @@ class Command {
   std::string name_;
   Runner run_;
   std::string group_;
-  bool has_args_ = false;
+  CLI::Option* args_ = nullptr;  // the positional arguments
   std::map<std::string, std::shared_ptr<FlagSpec>> flags_;  // by name
   std::shared_ptr<void> owned_;
 };
@@ -130,8 +130,9 @@ class CommandLine {
     std::vector<std::string> args;
     bool printed = false;
   };
-  // Parses argv[1..] into the flags' structs. INVALID_ARGUMENT lists every
-  // problem, "; "-separated, each naming the flag and the text given.
+  // Parses argv[1..] into the flags' structs (once per CommandLine).
+  // INVALID_ARGUMENT lists every problem, "; "-separated, each naming the
+  // flag and the text given.
   absl::StatusOr<Parsed> Parse(int argc, char** argv);
 
   // Parses argv and runs the subcommand; the process exit status. --help,

@@ -1,14 +1,14 @@
-// The kplan CLI's parts without a server: its command-line parser (every
+// The kplan CLI's parts without a server: its command line (every
 // problem reported, values as given), the protobuf JSON lines, enum names
 // of values from a newer server, renderings of cells the server sends, and
 // the load report as a message.
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "absl/flags/flag.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/time/time.h"
@@ -22,57 +22,94 @@
 #include "kplan/v1/cli.pb.h"
 #include "kplan/v1/planning.pb.h"
 
-ABSL_FLAG(std::optional<int>, test_count, std::nullopt, "test flag");
-ABSL_FLAG(std::optional<double>, test_rate, std::nullopt, "test flag");
-ABSL_FLAG(bool, test_switch, false, "test flag");
-ABSL_FLAG(std::string, test_name, "", "test flag");
-ABSL_FLAG(absl::Duration, test_wait, absl::Seconds(1), "test flag");
-
 namespace kplan::client {
 namespace {
 
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 
-// Parses `args` (after a program name) into the flags above.
-absl::StatusOr<std::vector<std::string>> Parse(std::vector<std::string> args) {
-  absl::SetFlag(&FLAGS_test_count, std::nullopt);
-  absl::SetFlag(&FLAGS_test_rate, std::nullopt);
-  absl::SetFlag(&FLAGS_test_switch, false);
-  absl::SetFlag(&FLAGS_test_name, "");
-  args.insert(args.begin(), "kplan");
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  return ParseCommandLine(static_cast<int>(argv.size()), argv.data());
+struct TestFlags {
+  std::optional<int> count;
+  std::optional<double> rate;
+  bool on = false;
+  std::string name;
+  absl::Duration wait = absl::Seconds(1);
+};
+
+int RunTest(const TestFlags&, const std::vector<std::string>&) { return 0; }
+
+// A program with a subcommand "cops" taking the test flags, and "tables"
+// taking none; a new one for each parse.
+class CommandLineTest : public ::testing::Test {
+ protected:
+  // Parses `args` (after a program name); flags_ holds the flags set.
+  absl::StatusOr<CommandLine::Parsed> Parse(std::vector<std::string> args) {
+    line_ =
+        std::make_unique<CommandLine>("kplan", "1.2.3", "A test program.", "");
+    Command& cops = line_->Add("cops", "With the test flags");
+    flags_ = cops.Runs(RunTest);
+    cops.Integer("test_count", &flags_->count, 0, "test flag");
+    cops.Number("test_rate", &flags_->rate, 0.0, "test flag");
+    cops.Bool("test_switch", &flags_->on, "test flag");
+    cops.Text("test_name", &flags_->name, "test flag");
+    cops.Duration("test_wait", &flags_->wait, "test flag");
+    line_->Add("tables", "No flags of its own")
+        .Runs([](const std::vector<std::string>&) { return 0; });
+    args.insert(args.begin(), "kplan");
+    std::vector<char*> argv;
+    for (std::string& a : args) argv.push_back(a.data());
+    return line_->Parse(static_cast<int>(argv.size()), argv.data());
+  }
+
+  // The error of parsing `args`, which must fail.
+  std::string Error(std::vector<std::string> args) {
+    auto parsed = Parse(std::move(args));
+    if (parsed.ok()) return "(parsed)";
+    EXPECT_EQ(parsed.status().code(), absl::StatusCode::kInvalidArgument);
+    return std::string(parsed.status().message());
+  }
+
+  std::unique_ptr<CommandLine> line_;
+  TestFlags* flags_ = nullptr;
+};
+
+TEST_F(CommandLineTest, SetsFlagsInEveryFormAndKeepsPositionalsInOrder) {
+  auto parsed = Parse({"--test_count=3", "cops", "a", "--test_rate", "0.5",
+                       "--test_switch", "--test_name=x y", "--", "--b"});
+  ASSERT_TRUE(parsed.ok()) << parsed.status();
+  ASSERT_NE(parsed->command, nullptr);
+  EXPECT_EQ(parsed->command->name(), "cops");
+  EXPECT_THAT(parsed->args, ElementsAre("a", "--b"));
+  EXPECT_EQ(flags_->count, 3);
+  EXPECT_EQ(flags_->rate, 0.5);
+  EXPECT_TRUE(flags_->on);
+  EXPECT_EQ(flags_->name, "x y");
+  EXPECT_EQ(GivenText("test_rate"), "0.5");
 }
 
-TEST(CommandLineTest, SetsFlagsInEveryFormAndKeepsPositionalsInOrder) {
-  auto positional = Parse({"cops", "--test_count=3", "a", "--test_rate", "0.5",
-                           "-test_switch", "--test_name=x y", "--", "--b"});
-  ASSERT_TRUE(positional.ok()) << positional.status();
-  EXPECT_THAT(*positional, ElementsAre("cops", "a", "--b"));
-  EXPECT_EQ(absl::GetFlag(FLAGS_test_count), 3);
-  EXPECT_EQ(absl::GetFlag(FLAGS_test_rate), 0.5);
-  EXPECT_TRUE(absl::GetFlag(FLAGS_test_switch));
-  EXPECT_EQ(absl::GetFlag(FLAGS_test_name), "x y");
-  ASSERT_TRUE(Parse({"--test_switch", "--notest_switch"}).ok());
-  EXPECT_FALSE(absl::GetFlag(FLAGS_test_switch));
+TEST_F(CommandLineTest, TheLastOccurrenceWinsAndNoNegatesABoolean) {
+  ASSERT_TRUE(Parse({"--test_switch", "cops", "--test_count=1", "--test_count",
+                     "2", "--notest_switch"})
+                  .ok());
+  EXPECT_EQ(flags_->count, 2);
+  EXPECT_FALSE(flags_->on);
+  ASSERT_TRUE(Parse({"cops", "--notest_switch", "--test_switch=yes"}).ok());
+  EXPECT_TRUE(flags_->on);
 }
 
-TEST(CommandLineTest, NotGivenIsNotAValue) {
-  ASSERT_TRUE(Parse({"tables"}).ok());
-  EXPECT_EQ(absl::GetFlag(FLAGS_test_count), std::nullopt);
-  ASSERT_TRUE(Parse({"--test_count=0"}).ok());
-  EXPECT_EQ(absl::GetFlag(FLAGS_test_count), 0) << "0 is a value";
+TEST_F(CommandLineTest, NotGivenIsNotAValue) {
+  ASSERT_TRUE(Parse({"cops"}).ok());
+  EXPECT_EQ(flags_->count, std::nullopt);
+  EXPECT_EQ(flags_->wait, absl::Seconds(1)) << "a default stays";
+  ASSERT_TRUE(Parse({"cops", "--test_count=0"}).ok());
+  EXPECT_EQ(flags_->count, 0) << "0 is a value";
 }
 
-TEST(CommandLineTest, EveryProblemIsReportedWithTheTextGiven) {
-  auto r = Parse({"--test_count=abc", "--nosuch=1",
-                  "--test_rate=", "--notest_count", "--test_switch=maybe",
-                  "--notest_switch=1", "--test_wait=soon", "--test_name"});
-  ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.status().code(), absl::StatusCode::kInvalidArgument);
-  const std::string m(r.status().message());
+TEST_F(CommandLineTest, EveryProblemIsReportedWithTheTextGiven) {
+  const std::string m =
+      Error({"cops", "--test_count=abc", "--nosuch=1",
+             "--test_rate=", "--notest_count", "--test_switch=maybe",
+             "--notest_switch=1", "--test_wait=soon", "--test_name"});
   EXPECT_THAT(m, HasSubstr("--test_count must be an integer, got \"abc\""));
   EXPECT_THAT(m, HasSubstr("unknown flag --nosuch"));
   EXPECT_THAT(m, HasSubstr("--test_rate must be a number, got an empty value"));
@@ -84,31 +121,49 @@ TEST(CommandLineTest, EveryProblemIsReportedWithTheTextGiven) {
                            "\"soon\""));
   EXPECT_THAT(m, HasSubstr("--test_name needs a value"));
   // A control character in the value is escaped in the message.
-  auto escaped = Parse({"--test_count=1\n2"});
-  ASSERT_FALSE(escaped.ok());
-  EXPECT_THAT(escaped.status().message(), HasSubstr("got \"1\\n2\""));
+  EXPECT_THAT(Error({"cops", "--test_count=1\n2"}), HasSubstr("got \"1\\n2\""));
+  // A missing value is not taken from the next flag.
+  EXPECT_THAT(Error({"cops", "--test_count", "--test_switch"}),
+              HasSubstr("--test_count must be an integer, got an empty value"));
 }
 
-TEST(CommandLineTest, RangeErrorsShowTheValueAsGiven) {
-  ASSERT_TRUE(Parse({"--test_count=-05"}).ok());
-  auto count = FlagAtLeast(FLAGS_test_count, 1);
-  ASSERT_FALSE(count.ok());
-  EXPECT_EQ(count.status().message(), "--test_count must be >= 1, got -05");
+TEST_F(CommandLineTest, RangeErrorsShowTheValueAsGiven) {
+  EXPECT_EQ(Error({"cops", "--test_count=-05"}),
+            "--test_count must be >= 0, got -05");
   for (const char* bad : {"nan", "inf", "-inf", "-0.5"}) {
-    ASSERT_TRUE(Parse({absl::StrCat("--test_rate=", bad)}).ok()) << bad;
-    auto rate = FlagAtLeast(FLAGS_test_rate, 0.0);
-    ASSERT_FALSE(rate.ok()) << bad;
-    EXPECT_EQ(rate.status().message(),
+    EXPECT_EQ(Error({"cops", absl::StrCat("--test_rate=", bad)}),
               absl::StrCat("--test_rate must be finite and >= 0, got ", bad));
   }
-  ASSERT_TRUE(Parse({"--test_rate=0"}).ok());
-  auto zero = FlagAtLeast(FLAGS_test_rate, 0.0);
-  ASSERT_TRUE(zero.ok());
-  EXPECT_EQ(*zero, 0.0);
-  ASSERT_TRUE(Parse({}).ok());
-  auto unset = FlagAtLeast(FLAGS_test_count, 1);
-  ASSERT_TRUE(unset.ok());
-  EXPECT_EQ(*unset, std::nullopt);
+  EXPECT_EQ(Error({"cops", "--test_wait=0s"}),
+            "--test_wait must be finite and > 0, got 0s");
+  ASSERT_TRUE(Parse({"cops", "--test_rate=0"}).ok());
+  EXPECT_EQ(flags_->rate, 0.0);
+}
+
+// A flag of another subcommand is refused wherever it is given; one no
+// subcommand knows is unknown.
+TEST_F(CommandLineTest, FlagsTheSubcommandDoesNotTakeAreRefused) {
+  EXPECT_THAT(Error({"tables", "--test_count=1"}),
+              HasSubstr("--test_count does not apply to kplan tables"));
+  EXPECT_THAT(Error({"--test_count=1", "tables"}),
+              HasSubstr("--test_count does not apply to kplan tables"));
+  EXPECT_THAT(Error({"--nosuch", "tables"}),
+              HasSubstr("unknown flag --nosuch"));
+  EXPECT_THAT(Error({"cops", "-test_count=1"}),
+              HasSubstr("unknown flag -test_count (flags take two dashes: "
+                        "--test_count)"));
+  EXPECT_THAT(Error({"frobnicate"}),
+              HasSubstr("unknown subcommand \"frobnicate\""));
+  EXPECT_THAT(Error({"--server=x"}), HasSubstr("no subcommand"));
+}
+
+TEST_F(CommandLineTest, FormatIsReadFirstAndRefusedWithItsValue) {
+  EXPECT_THAT(Error({"--format=yaml", "tables"}),
+              HasSubstr("--format must be text or jsonl, got \"yaml\""));
+  EXPECT_FALSE(Parse({"--test_count=x", "--format=jsonl", "cops"}).ok());
+  EXPECT_TRUE(Jsonl()) << "errors then print as a CliError line";
+  ASSERT_TRUE(Parse({"tables", "--format=text"}).ok());
+  EXPECT_FALSE(Jsonl());
 }
 
 // The printer's options: .proto names, every field, 64-bit integers as
