@@ -22,7 +22,9 @@ kplan_add_test(cli_test SOURCES cli_test.cc
   LIBS kplan_server_test_support kplan_proto)
 target_compile_definitions(cli_test PRIVATE
   KPLAN_SERVER_BINARY="$<TARGET_FILE:kplan-server>"
-  KPLAN_CLI_BINARY="$<TARGET_FILE:kplan>")
+  KPLAN_CLI_BINARY="$<TARGET_FILE:kplan>"
+  KPLAN_VERSION="${PROJECT_VERSION}"
+  KPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_test kplan-server kplan)
 
 # Every subcommand's --format jsonl output parsed back into its message.

@@ -1,5 +1,5 @@
-// Runs the kplan CLI binary (KPLAN_CLI_BINARY) as a child process for the
-// CLI tests, capturing its exit status, stdout and stderr.
+// Runs the kplan CLI binary (KPLAN_CLI_BINARY), or another one, as a child
+// process for the CLI tests, capturing its exit status, stdout and stderr.
 #ifndef KPLAN_TESTS_SERVER_CLI_RUN_H_
 #define KPLAN_TESTS_SERVER_CLI_RUN_H_
 
@@ -42,19 +42,26 @@ inline std::string CliTempBase() {
                       counter++);
 }
 
-// `args` shell-quoted by the caller; `stdin_text` on standard input.
-inline CliResult RunCliShell(const std::string& args,
-                             const std::string& stdin_text = "") {
+// Runs `binary` with `args` (shell-quoted by the caller) and `stdin_text`
+// on standard input.
+inline CliResult RunShell(const std::string& binary, const std::string& args,
+                          const std::string& stdin_text = "") {
   const std::string base = CliTempBase();
   const std::string in = base + ".in", out = base + ".out", err = base + ".err";
   std::ofstream(in) << stdin_text;
-  const std::string cmd = absl::StrCat(KPLAN_CLI_BINARY, " ", args, " <", in,
-                                       " >", out, " 2>", err);
+  const std::string cmd =
+      absl::StrCat(binary, " ", args, " <", in, " >", out, " 2>", err);
   const int status = std::system(cmd.c_str());
   CliResult result{WIFEXITED(status) ? WEXITSTATUS(status) : -1, Slurp(out),
                    Slurp(err)};
   for (const std::string& f : {in, out, err}) std::remove(f.c_str());
   return result;
+}
+
+// The kplan CLI (KPLAN_CLI_BINARY).
+inline CliResult RunCliShell(const std::string& args,
+                             const std::string& stdin_text = "") {
+  return RunShell(KPLAN_CLI_BINARY, args, stdin_text);
 }
 
 // No shell: every argument is passed as is; stdin is empty.

@@ -1,5 +1,6 @@
 // The kplan CLI against a real kplan-server: output format, input order,
-// errors on stderr with a non-zero exit, flag values refused with exit 2.
+// errors on stderr with a non-zero exit, flag values refused with exit 2,
+// help, version and kplan info; kplan-server's own --help and --version.
 // (cli_jsonl_test.cc parses the --format jsonl output of every subcommand.)
 #include <sys/wait.h>
 #include <unistd.h>
@@ -16,6 +17,7 @@
 #include "core/complexity/bdm.h"
 #include "gmock/gmock.h"
 #include "google/protobuf/util/json_util.h"
+#include "google/protobuf/util/message_differencer.h"
 #include "gtest/gtest.h"
 #include "kplan/v1/cli.pb.h"
 #include "support/sanitized.h"
@@ -86,13 +88,133 @@ TEST_F(CliTest, ServerErrorsGoToStderrWithNonZeroExit) {
   EXPECT_THAT(block.err, HasSubstr("estimator.block"));
 }
 
+// Bad usage exits 2 with nothing on stdout and a message on stderr that
+// names the flag (or argument) at fault and the value given.
 TEST_F(CliTest, UsageErrorsExitTwo) {
-  EXPECT_EQ(RunCliShell(Server() + " complexity --table=syn-b2").exit_code, 2);
-  EXPECT_EQ(
-      RunCliShell(Server() + " complexity --partition=diagonal 01").exit_code,
-      2);
-  EXPECT_EQ(RunCliShell(Server() + " frobnicate").exit_code, 2);
-  EXPECT_EQ(RunCliShell("").exit_code, 2);
+  struct Case {
+    std::string args;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {" complexity --table=syn-b2",
+       "no sequences: give SEQ... or --input FILE"},
+      {" complexity --partition=diagonal 01",
+       "--partition must be ignore, recursive or correlated, got diagonal"},
+      {" complexity --table=syn-b2 --block=x 01",
+       "--block must be an integer, got \"x\""},
+      {" complexity --table=syn-b2 --k=3 01",
+       "--k does not apply to kplan complexity"},
+      {" frobnicate", "unknown subcommand \"frobnicate\""},
+  };
+  for (const Case& c : cases) {
+    Result r = RunCliShell(Server() + c.args);
+    EXPECT_EQ(r.exit_code, 2) << c.args << "\n" << r.err;
+    EXPECT_EQ(r.out, "") << c.args;
+    EXPECT_THAT(r.err, HasSubstr("kplan: " + c.message)) << c.args;
+  }
+  Result none = RunCliShell("");
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_THAT(none.err, HasSubstr("no subcommand"));
+}
+
+// Each subcommand's help lists its own flags (and the common ones), not
+// the others'.
+TEST_F(CliTest, SubcommandHelpListsItsFlags) {
+  Result cops = RunCliShell("cops --help");
+  EXPECT_EQ(cops.exit_code, 0) << cops.err;
+  for (const char* flag :
+       {"--k ", "--mode ", "--table ", "--max_nodes ", "--preset ", "--scen ",
+        "--start_cell ", "--bfs_path", "--server ", "--format "}) {
+    EXPECT_THAT(cops.out, HasSubstr(flag)) << flag;
+  }
+  EXPECT_THAT(cops.out, HasSubstr("Usage: kplan cops"));
+  EXPECT_THAT(cops.out, ::testing::Not(HasSubstr("--beta")));
+  EXPECT_THAT(cops.out, ::testing::Not(HasSubstr("--stage_length")));
+  Result plan = RunCliShell("plan --help");
+  EXPECT_EQ(plan.exit_code, 0) << plan.err;
+  EXPECT_THAT(plan.out, HasSubstr("--beta "));
+  EXPECT_THAT(plan.out, ::testing::Not(HasSubstr("--mode")));
+  Result complexity = RunCliShell("complexity --help");
+  EXPECT_EQ(complexity.exit_code, 0) << complexity.err;
+  EXPECT_THAT(complexity.out, HasSubstr("SEQ"));
+  EXPECT_THAT(complexity.out, HasSubstr("--input "));
+  EXPECT_THAT(complexity.out, ::testing::Not(HasSubstr("--preset")));
+  // kplan --help lists the subcommands, info among them.
+  Result top = RunCliShell("--help");
+  for (const char* sub : {"complexity", "tables", "info", "health", "solve",
+                          "cops", "plan", "scap", "loadtest"}) {
+    EXPECT_THAT(top.out, HasSubstr(absl::StrCat("\n  ", sub, " "))) << sub;
+  }
+}
+
+TEST_F(CliTest, VersionIsTheProjectVersion) {
+  Result r = RunCliShell("--version");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, "kplan " KPLAN_VERSION "\n");
+}
+
+// kplan info prints GetServerInfo: as text, and in jsonl the response as
+// the server sent it.
+TEST_F(CliTest, InfoPrintsTheServersVersionTablesAndLimits) {
+  v1::GetServerInfoResponse direct;
+  {
+    grpc::ClientContext context;
+    ASSERT_TRUE(
+        server_->stub()
+            .GetServerInfo(&context, v1::GetServerInfoRequest(), &direct)
+            .ok());
+  }
+  Result text = RunCliShell(Server() + " info");
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_THAT(text.out, HasSubstr("version " KPLAN_VERSION "\n"));
+  EXPECT_THAT(text.out, HasSubstr("syn-b2, syn-b4"));
+  EXPECT_THAT(text.out, ::testing::ContainsRegex(absl::StrCat(
+                            "max_concurrent_searches +",
+                            direct.limits().max_concurrent_searches(), "\n")));
+  EXPECT_THAT(text.out, ::testing::ContainsRegex(absl::StrCat(
+                            "max_nodes +", direct.limits().max_nodes(), "\n")));
+
+  Result jsonl = RunCliShell(Server() + " info --format=jsonl");
+  ASSERT_EQ(jsonl.exit_code, 0) << jsonl.err;
+  EXPECT_EQ(std::count(jsonl.out.begin(), jsonl.out.end(), '\n'), 1);
+  EXPECT_EQ(jsonl.err, "");
+  // Every field, 64-bit integers as strings.
+  EXPECT_THAT(jsonl.out,
+              HasSubstr(absl::StrCat("\"max_nodes\":\"",
+                                     direct.limits().max_nodes(), "\"")));
+  v1::GetServerInfoResponse printed;
+  google::protobuf::util::JsonParseOptions options;
+  options.ignore_unknown_fields = false;
+  ASSERT_TRUE(
+      google::protobuf::util::JsonStringToMessage(jsonl.out, &printed, options)
+          .ok())
+      << jsonl.out;
+  EXPECT_EQ(printed.version(), KPLAN_VERSION);
+  EXPECT_TRUE(
+      google::protobuf::util::MessageDifferencer::Equals(printed, direct))
+      << printed.DebugString() << direct.DebugString();
+
+  Result args = RunCliShell(Server() + " info extra");
+  EXPECT_EQ(args.exit_code, 2);
+  EXPECT_THAT(args.err, HasSubstr("info takes no arguments"));
+}
+
+// Without --server the address comes from $KPLAN_SERVER; --server wins.
+TEST_F(CliTest, ServerDefaultsToKplanServer) {
+  ASSERT_EQ(::setenv("KPLAN_SERVER", server_->process().address().c_str(), 1),
+            0);
+  Result health = RunCliShell("health");
+  Result info = RunCliShell("info --format=jsonl");
+  Result flag = RunCliShell("--server=127.0.0.1:1 --timeout_ms=2000 health");
+  ::unsetenv("KPLAN_SERVER");
+  EXPECT_EQ(health.exit_code, 0) << health.err;
+  EXPECT_EQ(health.out, "SERVING\n");
+  EXPECT_EQ(info.exit_code, 0) << info.err;
+  EXPECT_THAT(info.out, HasSubstr("\"version\":\"" KPLAN_VERSION "\""));
+  EXPECT_EQ(flag.exit_code, 1) << "--server overrides $KPLAN_SERVER";
+  EXPECT_THAT(flag.err, HasSubstr("UNAVAILABLE"));
+  // The help says where the default comes from.
+  EXPECT_THAT(RunCliShell("--help").out, HasSubstr("$KPLAN_SERVER"));
 }
 
 TEST_F(CliTest, CopsStreamsTextAndJsonLines) {
@@ -355,6 +477,35 @@ TEST(CliFlagsTest, HelpExitsZeroAndServerErrorsExitOne) {
       "--preset=eval1 --grid=4");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_THAT(r.err, HasSubstr("kplan: UNAVAILABLE: "));
+}
+
+// kplan-server's own usage flags: --help lists its flags and exits 0,
+// --helpfull shows no build paths, --version the project version.
+TEST(ServerFlagsTest, HelpExitsZeroListingTheFlagsAndVersionIsTheProjects) {
+  Result help = testing::RunShell(KPLAN_SERVER_BINARY, "--help");
+  EXPECT_EQ(help.exit_code, 0) << help.err;
+  EXPECT_THAT(help.out, HasSubstr("Flags from server/main.cc:"));
+  for (const char* flag :
+       {"--port ", "--ctm_dir ", "--max_concurrent_searches ",
+        "--tls_cert_file ", "--drain_seconds "}) {
+    EXPECT_THAT(help.out, HasSubstr(flag)) << flag;
+  }
+  EXPECT_THAT(help.out, ::testing::Not(HasSubstr("No flags matched")));
+  EXPECT_THAT(help.out, ::testing::Not(HasSubstr("--flagfile")))
+      << "Abseil's own flags are for --helpfull";
+
+  Result full = testing::RunShell(KPLAN_SERVER_BINARY, "--helpfull");
+  EXPECT_EQ(full.exit_code, 0) << full.err;
+  EXPECT_THAT(full.out, HasSubstr("--flagfile"));
+  EXPECT_THAT(full.out, HasSubstr("--max_nodes "));
+  EXPECT_THAT(full.out,
+              ::testing::Not(::testing::ContainsRegex("Flags from (/|\\.)")))
+      << "file names are from the source root";
+  EXPECT_THAT(full.out, ::testing::Not(HasSubstr(KPLAN_SOURCE_DIR)));
+
+  Result version = testing::RunShell(KPLAN_SERVER_BINARY, "--version");
+  EXPECT_EQ(version.exit_code, 0) << version.err;
+  EXPECT_EQ(version.out, "kplan-server " KPLAN_VERSION "\n");
 }
 
 TEST(CliNoServerTest, UnreachableServerIsUnavailable) {
