@@ -5,7 +5,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
-#include <limits>
 #include <type_traits>
 #include <utility>
 
@@ -355,7 +354,7 @@ void CommandLine::AddCommonFlags(Command& command) {
 }
 
 void CommandLine::AddEarly(const FlagSpec& spec, const std::string& help) {
-  if (!early_.emplace(spec.name, true).second) return;
+  if (!early_.insert(spec.name).second) return;
   const std::string flag = "--" + spec.name;
   CLI::Option* option;
   if (spec.bool_out != nullptr) {
@@ -363,6 +362,7 @@ void CommandLine::AddEarly(const FlagSpec& spec, const std::string& help) {
     CLI::Option* negated = app_->add_flag("--no" + spec.name);
     negated->group("")->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
     bindings_[negated] = {spec.name, true, nullptr};
+    early_negatable_.insert(spec.name);
   } else {
     const std::string wrapped = adding_common_ ? Wrapped(help) : "";
     option = app_->add_option(flag, wrapped)->expected(0, 1);
@@ -384,7 +384,11 @@ std::string CommandLine::Unknown(absl::string_view arg,
   const std::string where = command == nullptr
                                 ? program_
                                 : absl::StrCat(program_, " ", command->name_);
-  if (absl::StartsWith(name, "--") && early_.contains(std::string(bare))) {
+  // A flag of another subcommand (--noNAME too, for a boolean NAME).
+  const bool known = early_.contains(std::string(bare)) ||
+                     (absl::StartsWith(bare, "no") &&
+                      early_negatable_.contains(std::string(bare.substr(2))));
+  if (absl::StartsWith(name, "--") && known) {
     return absl::StrCat(name, " does not apply to ", where, " (", where,
                         " --help lists its flags)");
   }

@@ -13,6 +13,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -165,7 +166,8 @@ class CommandLine {
   std::unique_ptr<CLI::App> app_;
   std::string program_;
   std::vector<std::unique_ptr<Command>> commands_;
-  std::map<std::string, bool> early_;  // the program's copies, by name
+  std::set<std::string> early_;            // names of the program's copies
+  std::set<std::string> early_negatable_;  // the booleans among them
   std::map<const CLI::Option*, Binding> bindings_;
   bool adding_common_ = false;
   std::vector<CLI::Option*> common_options_;  // in the subcommands

@@ -149,6 +149,8 @@ TEST_F(CommandLineTest, FlagsTheSubcommandDoesNotTakeAreRefused) {
               HasSubstr("--test_count does not apply to kplan tables"));
   EXPECT_THAT(Error({"--nosuch", "tables"}),
               HasSubstr("unknown flag --nosuch"));
+  EXPECT_THAT(Error({"tables", "--notest_switch"}),
+              HasSubstr("--notest_switch does not apply to kplan tables"));
   EXPECT_THAT(Error({"cops", "-test_count=1"}),
               HasSubstr("unknown flag -test_count (flags take two dashes: "
                         "--test_count)"));
