@@ -32,9 +32,6 @@ add_executable(kplan
   request_flags.cc
   scenarios.cc
   tables_command.cc)
-# absl::flags: channel.cc keeps its settings in absl flags, which main.cc
-# sets from the parsed command line (nothing parses argv with them).
 target_link_libraries(kplan PRIVATE kplan_cli kplan_server_scrape kplan_maps
-  kplan_util kplan_proto absl::status absl::statusor absl::flags absl::strings
-  absl::time)
+  kplan_util kplan_proto absl::status absl::statusor absl::strings absl::time)
 target_compile_definitions(kplan PRIVATE KPLAN_VERSION="${PROJECT_VERSION}")

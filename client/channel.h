@@ -1,34 +1,23 @@
-// What every kplan subcommand shares: the server flags, the channel and
-// the deadline.
+// What every kplan subcommand shares: the channel to --server and the
+// deadline of each call, both as the common flags say (CommonFlags, parsed
+// by client/command_line.h and handed to each subcommand's body).
 #ifndef KPLAN_CLIENT_CHANNEL_H_
 #define KPLAN_CLIENT_CHANNEL_H_
 
 #include <memory>
-#include <string>
 
-#include "absl/flags/declare.h"
-#include "absl/status/status.h"
-#include "client/output.h"
+#include "client/command_line.h"
 #include "grpcpp/grpcpp.h"
-
-ABSL_DECLARE_FLAG(std::string, server);
-ABSL_DECLARE_FLAG(int, timeout_ms);
-ABSL_DECLARE_FLAG(std::string, tls_ca_file);
-ABSL_DECLARE_FLAG(std::string, tls_cert_file);
-ABSL_DECLARE_FLAG(std::string, tls_key_file);
-ABSL_DECLARE_FLAG(std::string, tls_server_name);
 
 namespace kplan::client {
 
-// OK iff --timeout_ms is >= 1; else the error naming the value given.
-absl::Status CheckChannelFlags();
-// A channel to --server: plaintext, or TLS when a --tls_* flag is given
-// (verifying the server with --tls_ca_file, presenting --tls_cert_file).
-// A TLS file that cannot be read is bad usage: prints why and exits
-// kExitUsage.
-std::shared_ptr<grpc::Channel> MakeChannel();
-// Sets the --timeout_ms deadline on `context`.
-void SetDeadline(grpc::ClientContext& context);
+// A channel to `common.server`: plaintext, or TLS when a --tls_* flag is
+// given (verifying the server with --tls_ca_file, presenting
+// --tls_cert_file). A TLS file that cannot be read is bad usage: prints why
+// and exits kExitUsage.
+std::shared_ptr<grpc::Channel> MakeChannel(const CommonFlags& common);
+// Sets the --timeout_ms deadline, from now, on `context`.
+void SetDeadline(const CommonFlags& common, grpc::ClientContext& context);
 
 }  // namespace kplan::client
 

@@ -506,6 +506,7 @@ absl::StatusOr<CommandLine::Parsed> CommandLine::Parse(int argc, char** argv) {
   }
   if (command != nullptr) {
     parsed.command = command;
+    parsed.common = common_;
     for (const CLI::Option* option : command->app_->get_options()) {
       if (option->get_positional()) {
         parsed.args.insert(parsed.args.end(), option->results().begin(),
@@ -544,8 +545,8 @@ int CommandLine::Run(int argc, char** argv) {
   absl::StatusOr<Parsed> parsed = Parse(argc, argv);
   if (!parsed.ok()) return UsageError(std::string(parsed.status().message()));
   if (parsed->printed) return kExitOk;
-  if (before_run_) before_run_(common_);
-  return parsed->command->run_(parsed->args);
+  if (before_run_) before_run_(parsed->common);
+  return parsed->command->run_(parsed->common, parsed->args);
 }
 
 }  // namespace kplan::client

@@ -29,7 +29,8 @@ class Option;
 
 namespace kplan::client {
 
-// The flags every subcommand takes.
+// The flags every subcommand takes, as parsed; the subcommand's body gets
+// them to open its channel and set its deadlines (client/channel.h).
 struct CommonFlags {
   std::string server;  // default: $KPLAN_SERVER if set, else localhost:50051
   int timeout_ms = 30000;
@@ -46,10 +47,11 @@ std::string DefaultServer();
 struct FlagSpec;
 
 // A subcommand: its flags (in help order, under the current group) and the
-// function that runs it with the positional arguments.
+// function that runs it with the common flags and the positional arguments.
 class Command {
  public:
-  using Runner = std::function<int(const std::vector<std::string>& args)>;
+  using Runner = std::function<int(const CommonFlags& common,
+                                   const std::vector<std::string>& args)>;
 
   // The flags that follow are listed under `title` in help.
   Command& Group(std::string title);
@@ -80,14 +82,17 @@ class Command {
   // The positional arguments, shown as `name` in the usage line.
   void Args(const std::string& name, const std::string& help);
 
-  // Makes `run` the subcommand's body, called with the positional
-  // arguments and a struct of the subcommand's flags, which is returned:
-  // the flags declared with it write into it as they are parsed.
+  // Makes `run` the subcommand's body, called with a struct of the
+  // subcommand's flags, which is returned (the flags declared with it write
+  // into it as they are parsed), the common flags and the positional
+  // arguments.
   template <typename Flags>
-  Flags* Runs(int (*run)(const Flags&, const std::vector<std::string>&)) {
+  Flags* Runs(int (*run)(const Flags&, const CommonFlags&,
+                         const std::vector<std::string>&)) {
     auto flags = std::make_shared<Flags>();
-    run_ = [run, raw = flags.get()](const std::vector<std::string>& args) {
-      return run(*raw, args);
+    run_ = [run, raw = flags.get()](const CommonFlags& common,
+                                    const std::vector<std::string>& args) {
+      return run(*raw, common, args);
     };
     owned_ = std::move(flags);
     return static_cast<Flags*>(owned_.get());
@@ -124,10 +129,11 @@ class CommandLine {
   // returned its body (Runs) and flags.
   Command& Add(const std::string& name, const std::string& description);
 
-  // What Parse found: the subcommand and its positional arguments, or that
-  // help or the version was printed (on stdout).
+  // What Parse found: the subcommand, the common flags and the positional
+  // arguments, or that help or the version was printed (on stdout).
   struct Parsed {
     const Command* command = nullptr;
+    CommonFlags common;
     std::vector<std::string> args;
     bool printed = false;
   };

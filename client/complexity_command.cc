@@ -50,7 +50,7 @@ bool ReadSequences(const std::string& path, std::vector<std::string>* out,
   return true;
 }
 
-int RunComplexity(const ComplexityFlags& flags,
+int RunComplexity(const ComplexityFlags& flags, const CommonFlags& common,
                   const std::vector<std::string>& args) {
   v1::EstimateComplexityRequest request;
   ApplyEstimatorFlags(flags.estimator, request.mutable_estimator());
@@ -69,14 +69,14 @@ int RunComplexity(const ComplexityFlags& flags,
     return UsageError("no sequences: give SEQ... or --input FILE");
   }
   const int batch = flags.batch;
-  auto stub = v1::Planner::NewStub(MakeChannel());
+  auto stub = v1::Planner::NewStub(MakeChannel(common));
   // One request per batch, in input order, so any input size works.
   for (size_t first = 0; first < sequences.size(); first += batch) {
     request.clear_sequences();
     const size_t last = std::min(sequences.size(), first + batch);
     for (size_t i = first; i < last; ++i) request.add_sequences(sequences[i]);
     grpc::ClientContext context;
-    SetDeadline(context);
+    SetDeadline(common, context);
     v1::EstimateComplexityResponse response;
     grpc::Status status =
         stub->EstimateComplexity(&context, request, &response);

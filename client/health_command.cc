@@ -13,13 +13,13 @@
 namespace kplan::client {
 namespace {
 
-int RunHealth(const std::vector<std::string>& args) {
+int RunHealth(const CommonFlags& common, const std::vector<std::string>& args) {
   if (args.size() > 1) return UsageError("health takes at most a service name");
   grpc::health::v1::HealthCheckRequest request;
   if (!args.empty()) request.set_service(args[0]);
-  auto stub = grpc::health::v1::Health::NewStub(MakeChannel());
+  auto stub = grpc::health::v1::Health::NewStub(MakeChannel(common));
   grpc::ClientContext context;
-  SetDeadline(context);
+  SetDeadline(common, context);
   grpc::health::v1::HealthCheckResponse response;
   grpc::Status status = stub->Check(&context, request, &response);
   if (!status.ok()) return ReportError(status);

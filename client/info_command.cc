@@ -54,11 +54,11 @@ void PrintFields(const google::protobuf::Message& message) {
   }
 }
 
-int RunInfo(const std::vector<std::string>& args) {
+int RunInfo(const CommonFlags& common, const std::vector<std::string>& args) {
   if (!args.empty()) return UsageError("info takes no arguments");
-  auto stub = v1::Planner::NewStub(MakeChannel());
+  auto stub = v1::Planner::NewStub(MakeChannel(common));
   grpc::ClientContext context;
-  SetDeadline(context);
+  SetDeadline(common, context);
   v1::GetServerInfoResponse response;
   grpc::Status status =
       stub->GetServerInfo(&context, v1::GetServerInfoRequest(), &response);

@@ -179,11 +179,11 @@ struct UnaryCall {
 };
 
 template <typename Request, typename Response, typename Method>
-void FireUnary(UnaryTracker& tracker, const char* kind, const Request& request,
-               Method method) {
+void FireUnary(const CommonFlags& common, UnaryTracker& tracker,
+               const char* kind, const Request& request, Method method) {
   auto* call = new UnaryCall<Request, Response>();
   call->request = &request;
-  SetDeadline(call->context);
+  SetDeadline(common, call->context);
   call->start = Clock::now();
   method(&call->context, call->request, &call->response,
          [call, kind, &tracker](grpc::Status status) {
@@ -200,11 +200,12 @@ struct StreamTotals {
 
 // Runs COPS back to back until `stop`. After a failure waits 10 ms, so a
 // refused stream (RESOURCE_EXHAUSTED) does not spin.
-void StreamLoop(v1::Planner::Stub& stub, const v1::CopsRequest& request,
-                Clock::time_point stop, StreamTotals& totals) {
+void StreamLoop(const CommonFlags& common, v1::Planner::Stub& stub,
+                const v1::CopsRequest& request, Clock::time_point stop,
+                StreamTotals& totals) {
   while (Clock::now() < stop) {
     grpc::ClientContext context;
-    SetDeadline(context);
+    SetDeadline(common, context);
     const Clock::time_point start = Clock::now();
     auto reader = stub.Cops(&context, request);
     v1::CopsResponse event;
@@ -228,7 +229,7 @@ void StreamLoop(v1::Planner::Stub& stub, const v1::CopsRequest& request,
   }
 }
 
-int RunLoadtest(const LoadtestFlags& flags,
+int RunLoadtest(const LoadtestFlags& flags, const CommonFlags& common,
                 const std::vector<std::string>& args) {
   if (!args.empty()) return UsageError("loadtest takes no arguments");
   const int streams = flags.streams;
@@ -248,11 +249,11 @@ int RunLoadtest(const LoadtestFlags& flags,
   absl::StatusOr<v1::CopsRequest> cops = BuildCops(flags);
   if (!cops.ok()) return UsageError(std::string(cops.status().message()));
 
-  auto stub = v1::Planner::NewStub(MakeChannel());
+  auto stub = v1::Planner::NewStub(MakeChannel(common));
   v1::GetServerInfoResponse info;
   {
     grpc::ClientContext context;
-    SetDeadline(context);
+    SetDeadline(common, context);
     grpc::Status s =
         stub->GetServerInfo(&context, v1::GetServerInfoRequest(), &info);
     if (!s.ok()) return ReportError(s);
@@ -281,7 +282,8 @@ int RunLoadtest(const LoadtestFlags& flags,
   std::vector<StreamTotals> totals(streams);
   std::vector<std::thread> threads;
   for (int i = 0; i < streams; ++i) {
-    threads.emplace_back([&, i] { StreamLoop(*stub, *cops, stop, totals[i]); });
+    threads.emplace_back(
+        [&, i] { StreamLoop(common, *stub, *cops, stop, totals[i]); });
   }
 
   // Bounds the client's memory if the server stalls: at most ~10 s of
@@ -306,11 +308,11 @@ int RunLoadtest(const LoadtestFlags& flags,
       if (i % 2 == 0) {
         FireUnary<v1::EstimateComplexityRequest,
                   v1::EstimateComplexityResponse>(
-            tracker, "estimate", unary.estimates[(i / 2) % 64],
+            common, tracker, "estimate", unary.estimates[(i / 2) % 64],
             [&](auto... a) { stub->async()->EstimateComplexity(a...); });
       } else {
         FireUnary<v1::SolveOptimalRequest, v1::SolveOptimalResponse>(
-            tracker, "solve", unary.solve,
+            common, tracker, "solve", unary.solve,
             [&](auto... a) { stub->async()->SolveOptimal(a...); });
       }
     }

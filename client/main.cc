@@ -9,8 +9,6 @@
 // (client/commands.h); `kplan SUBCOMMAND --help` lists a subcommand's flags.
 #include <string>
 
-#include "absl/flags/flag.h"
-#include "client/channel.h"
 #include "client/command_line.h"
 #include "client/commands.h"
 #include "client/output.h"
@@ -73,15 +71,7 @@ int main(int argc, char** argv) {
   client::AddPlanCommand(line);
   client::AddScapCommand(line);
   client::AddLoadtestCommand(line);
-  line.BeforeRun([](const client::CommonFlags& common) {
-    // channel.cc reads the address, deadline and TLS files from its absl
-    // flags (client/channel.h); they are set here, never parsed from argv.
-    absl::SetFlag(&FLAGS_server, common.server);
-    absl::SetFlag(&FLAGS_timeout_ms, common.timeout_ms);
-    absl::SetFlag(&FLAGS_tls_ca_file, common.tls_ca_file);
-    absl::SetFlag(&FLAGS_tls_cert_file, common.tls_cert_file);
-    absl::SetFlag(&FLAGS_tls_key_file, common.tls_key_file);
-    absl::SetFlag(&FLAGS_tls_server_name, common.tls_server_name);
+  line.BeforeRun([](const client::CommonFlags&) {
     // In jsonl stderr carries only a CliError: gRPC's own log lines (the
     // status message has what they would say) are dropped.
     if (client::Jsonl()) gpr_set_log_function([](gpr_log_func_args*) {});

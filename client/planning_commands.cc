@@ -330,7 +330,8 @@ void PrintValues(const google::protobuf::RepeatedField<double>& values,
   }
 }
 
-int RunSolve(const SolveFlags& flags, const std::vector<std::string>& args) {
+int RunSolve(const SolveFlags& flags, const CommonFlags& common,
+             const std::vector<std::string>& args) {
   if (!args.empty()) return UsageError("solve takes no arguments");
   v1::SolveOptimalRequest request;
   if (absl::Status s = BuildCommon(flags.automaton, &request); !s.ok()) {
@@ -341,9 +342,9 @@ int RunSolve(const SolveFlags& flags, const std::vector<std::string>& args) {
   }
   const std::string& svg = flags.svg;
   request.set_include_values(flags.values || !svg.empty());
-  auto stub = v1::Planner::NewStub(MakeChannel());
+  auto stub = v1::Planner::NewStub(MakeChannel(common));
   grpc::ClientContext context;
-  SetDeadline(context);
+  SetDeadline(common, context);
   v1::SolveOptimalResponse response;
   grpc::Status status = stub->SolveOptimal(&context, request, &response);
   if (!status.ok()) return ReportError(status);
@@ -382,7 +383,8 @@ int RunSolve(const SolveFlags& flags, const std::vector<std::string>& args) {
   return kExitOk;
 }
 
-int RunCops(const CopsFlags& flags, const std::vector<std::string>& args) {
+int RunCops(const CopsFlags& flags, const CommonFlags& common,
+            const std::vector<std::string>& args) {
   if (!args.empty()) return UsageError("cops takes no arguments");
   v1::CopsRequest request;
   const ScenarioFlags& scenarios = flags.scenarios;
@@ -421,30 +423,32 @@ int RunCops(const CopsFlags& flags, const std::vector<std::string>& args) {
     if (!request.budget().has_max_results()) {
       request.mutable_budget()->set_max_results(1);
     }
-    return RunScenarioBatch(problems, request);
+    return RunScenarioBatch(common, problems, request);
   }
-  auto stub = v1::Planner::NewStub(MakeChannel());
+  auto stub = v1::Planner::NewStub(MakeChannel(common));
   grpc::ClientContext context;
-  SetDeadline(context);
+  SetDeadline(common, context);
   auto reader = stub->Cops(&context, request);
   return ConsumeSearch(flags.svg, context, reader.get());
 }
 
-int RunPlan(const PlanFlags& flags, const std::vector<std::string>& args) {
+int RunPlan(const PlanFlags& flags, const CommonFlags& common,
+            const std::vector<std::string>& args) {
   if (!args.empty()) return UsageError("plan takes no arguments");
   v1::PlanRequest request;
   if (absl::Status s = BuildSearch(flags, &request); !s.ok()) {
     return UsageError(std::string(s.message()));
   }
   if (flags.beta) request.set_beta(*flags.beta);
-  auto stub = v1::Planner::NewStub(MakeChannel());
+  auto stub = v1::Planner::NewStub(MakeChannel(common));
   grpc::ClientContext context;
-  SetDeadline(context);
+  SetDeadline(common, context);
   auto reader = stub->Plan(&context, request);
   return ConsumeSearch(flags.svg, context, reader.get());
 }
 
-int RunScap(const ScapFlags& flags, const std::vector<std::string>& args) {
+int RunScap(const ScapFlags& flags, const CommonFlags& common,
+            const std::vector<std::string>& args) {
   if (!args.empty()) return UsageError("scap takes no arguments");
   v1::ScapRequest request;
   if (absl::Status s = BuildCommon(flags.automaton, &request); !s.ok()) {
@@ -495,9 +499,9 @@ int RunScap(const ScapFlags& flags, const std::vector<std::string>& args) {
   if (flags.action_names) request.set_include_action_names(true);
   const bool svg = !flags.svg.empty();
   request.set_include_values(flags.values || svg);
-  auto stub = v1::Planner::NewStub(MakeChannel());
+  auto stub = v1::Planner::NewStub(MakeChannel(common));
   grpc::ClientContext context;
-  SetDeadline(context);
+  SetDeadline(common, context);
   auto reader = stub->Scap(&context, request);
   v1::ScapResponse event;
   v1::ScapResult result;

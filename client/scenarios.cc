@@ -80,10 +80,11 @@ std::vector<int> ActionsOf(const v1::Solution& s) {
 }
 
 // One problem's search; fills what the stream says into `out`.
-grpc::Status RunProblem(v1::Planner::Stub& stub, const v1::CopsRequest& request,
+grpc::Status RunProblem(const CommonFlags& common, v1::Planner::Stub& stub,
+                        const v1::CopsRequest& request,
                         v1::ScenarioResult* out) {
   grpc::ClientContext context;
-  SetDeadline(context);
+  SetDeadline(common, context);
   auto reader = stub.Cops(&context, request);
   v1::CopsResponse event;
   bool has_simplest = false;
@@ -225,9 +226,10 @@ void ApplyScenario(const ScenarioProblem& problem, v1::CopsRequest* request) {
   *grid->add_goals() = ToProto(problem.scenario.goal);
 }
 
-int RunScenarioBatch(const std::vector<ScenarioProblem>& problems,
+int RunScenarioBatch(const CommonFlags& common,
+                     const std::vector<ScenarioProblem>& problems,
                      const v1::CopsRequest& base) {
-  auto stub = v1::Planner::NewStub(MakeChannel());
+  auto stub = v1::Planner::NewStub(MakeChannel(common));
   int exit_status = kExitOk;
   for (const ScenarioProblem& problem : problems) {
     v1::CopsRequest request = base;
@@ -241,7 +243,7 @@ int RunScenarioBatch(const std::vector<ScenarioProblem>& problems,
     *result.mutable_start() = ToProto(problem.scenario.start);
     *result.mutable_goal() = ToProto(problem.scenario.goal);
     result.set_scen_optimal_length(problem.scenario.optimal_length);
-    const grpc::Status status = RunProblem(*stub, request, &result);
+    const grpc::Status status = RunProblem(common, *stub, request, &result);
     if (!status.ok()) {
       v1::CliError* error = result.mutable_error();
       error->set_code(absl::StatusCodeToString(

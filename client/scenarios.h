@@ -50,9 +50,11 @@ absl::StatusOr<std::vector<ScenarioProblem>> LoadScenarioProblems(
 // fields, e.g. --actions, stay as the flags set them).
 void ApplyScenario(const ScenarioProblem& problem, v1::CopsRequest* request);
 
-// Runs every problem with `base` (the flags' request) and prints a line per
-// problem. Exit status 0 if every request succeeded, 1 otherwise.
-int RunScenarioBatch(const std::vector<ScenarioProblem>& problems,
+// Runs every problem with `base` (the flags' request), on a channel and
+// with deadlines as `common` says, and prints a line per problem. Exit
+// status 0 if every request succeeded, 1 otherwise.
+int RunScenarioBatch(const CommonFlags& common,
+                     const std::vector<ScenarioProblem>& problems,
                      const v1::CopsRequest& base);
 
 }  // namespace kplan::client

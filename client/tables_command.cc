@@ -10,11 +10,11 @@
 namespace kplan::client {
 namespace {
 
-int RunTables(const std::vector<std::string>& args) {
+int RunTables(const CommonFlags& common, const std::vector<std::string>& args) {
   if (!args.empty()) return UsageError("tables takes no arguments");
-  auto stub = v1::Planner::NewStub(MakeChannel());
+  auto stub = v1::Planner::NewStub(MakeChannel(common));
   grpc::ClientContext context;
-  SetDeadline(context);
+  SetDeadline(common, context);
   v1::ListTablesResponse response;
   grpc::Status status =
       stub->ListTables(&context, v1::ListTablesRequest(), &response);

@@ -36,7 +36,10 @@ struct TestFlags {
   absl::Duration wait = absl::Seconds(1);
 };
 
-int RunTest(const TestFlags&, const std::vector<std::string>&) { return 0; }
+int RunTest(const TestFlags&, const CommonFlags&,
+            const std::vector<std::string>&) {
+  return 0;
+}
 
 // A program with a subcommand "cops" taking the test flags, and "tables"
 // taking none; a new one for each parse.
@@ -54,7 +57,9 @@ class CommandLineTest : public ::testing::Test {
     cops.Text("test_name", &flags_->name, "test flag");
     cops.Duration("test_wait", &flags_->wait, "test flag");
     line_->Add("tables", "No flags of its own")
-        .Runs([](const std::vector<std::string>&) { return 0; });
+        .Runs([](const CommonFlags&, const std::vector<std::string>&) {
+          return 0;
+        });
     args.insert(args.begin(), "kplan");
     std::vector<char*> argv;
     for (std::string& a : args) argv.push_back(a.data());
@@ -166,6 +171,50 @@ TEST_F(CommandLineTest, FormatIsReadFirstAndRefusedWithItsValue) {
   EXPECT_TRUE(Jsonl()) << "errors then print as a CliError line";
   ASSERT_TRUE(Parse({"tables", "--format=text"}).ok());
   EXPECT_FALSE(Jsonl());
+}
+
+// The common flags, before or after the subcommand, are what the
+// subcommand's body gets to open its channel (client/channel.h).
+TEST_F(CommandLineTest, CommonFlagsAreParsedForTheSubcommand) {
+  auto parsed = Parse({"--server=h:1", "--tls_ca_file=ca.pem", "tables",
+                       "--timeout_ms=250", "--tls_cert_file=c.pem",
+                       "--tls_key_file=k.pem", "--tls_server_name=n"});
+  ASSERT_TRUE(parsed.ok()) << parsed.status();
+  EXPECT_EQ(parsed->common.server, "h:1");
+  EXPECT_EQ(parsed->common.timeout_ms, 250);
+  EXPECT_EQ(parsed->common.tls_ca_file, "ca.pem");
+  EXPECT_EQ(parsed->common.tls_cert_file, "c.pem");
+  EXPECT_EQ(parsed->common.tls_key_file, "k.pem");
+  EXPECT_EQ(parsed->common.tls_server_name, "n");
+  parsed = Parse({"cops"});
+  ASSERT_TRUE(parsed.ok()) << parsed.status();
+  EXPECT_EQ(parsed->common.server, DefaultServer());
+  EXPECT_EQ(parsed->common.timeout_ms, 30000);
+  EXPECT_EQ(parsed->common.tls_ca_file, "");
+  EXPECT_EQ(Error({"tables", "--timeout_ms=0"}),
+            "--timeout_ms must be >= 1, got 0");
+}
+
+// Run hands the subcommand's body the common flags parsed.
+TEST(CommandLineRunTest, TheBodyGetsTheCommonFlags) {
+  CommandLine line("kplan", "1.2.3", "A test program.", "");
+  CommonFlags seen;
+  std::vector<std::string> seen_args;
+  line.Add("tables", "No flags of its own")
+      .Runs(
+          [&](const CommonFlags& common, const std::vector<std::string>& args) {
+            seen = common;
+            seen_args = args;
+            return 7;
+          });
+  std::vector<std::string> args = {"kplan", "--timeout_ms=12", "tables",
+                                   "--server=h:2", "x"};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  EXPECT_EQ(line.Run(static_cast<int>(argv.size()), argv.data()), 7);
+  EXPECT_EQ(seen.server, "h:2");
+  EXPECT_EQ(seen.timeout_ms, 12);
+  EXPECT_THAT(seen_args, ElementsAre("x"));
 }
 
 // The printer's options: .proto names, every field, 64-bit integers as
