@@ -13,6 +13,7 @@ set(KPLAN_CORE_DAG
   "util:"
   "memory:"
   "budget:"
+  "cache: budget"
   "complexity: memory util"
   "automaton: util"
   "maps: automaton util"

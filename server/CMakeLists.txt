@@ -17,7 +17,7 @@ find_package(prometheus-cpp CONFIG REQUIRED)
 # The core folders a request reaches; never core/ctm, the offline CTM builder
 # (tests/structure checks the binary).
 target_link_libraries(kplan_service PUBLIC kplan_requests kplan_planning kplan_maps
-  kplan_automaton kplan_complexity kplan_budget kplan_memory kplan_util
+  kplan_automaton kplan_complexity kplan_cache kplan_budget kplan_memory kplan_util
   kplan_proto spdlog::spdlog prometheus-cpp::pull absl::flat_hash_map
   absl::synchronization absl::status absl::statusor absl::strings)
 target_compile_definitions(kplan_service PRIVATE KPLAN_VERSION="${PROJECT_VERSION}")

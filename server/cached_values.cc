@@ -2,9 +2,25 @@
 
 #include <utility>
 
-#include "server/cache_key.h"
+#include "core/cache/cache_key.h"
 
 namespace kplan::server {
+namespace {
+
+// A key of `kind` that starts with the table's name and the BDM
+// configuration.
+CacheKey EstimatorKey(const char* kind, const ResolvedEstimator& estimator) {
+  const BdmConfig& config = estimator.bdm->config();
+  CacheKey key(kind);
+  key.Add(estimator.table->name())
+      .Add(PartitionName(config.partition))
+      .Add(config.block)
+      .Add(config.min_length)
+      .Add(config.shift);
+  return key;
+}
+
+}  // namespace
 
 absl::StatusOr<std::shared_ptr<const DpSolution>> CachedDp(
     ServerState& state, const ResolvedAutomaton& automaton,
@@ -31,7 +47,7 @@ absl::StatusOr<std::shared_ptr<const CompletionBound>> CachedBound(
     WorkBudget& budget) {
   const BdmConfig& config = estimator.bdm->config();
   return state.bound_cache.GetOrCompute(
-      CacheKey("bound").Add(*estimator.table, config).Add(length).str(), budget,
+      EstimatorKey("bound", estimator).Add(length).str(), budget,
       [&](WorkBudget& work)
           -> absl::StatusOr<std::shared_ptr<const CompletionBound>> {
         // Small (one value per length and open-block state) and quick.
@@ -47,12 +63,7 @@ absl::StatusOr<std::shared_ptr<const StageClasses>> CachedClasses(
     ServerState& state, const ResolvedEstimator& estimator, int actions,
     int length, WorkBudget& budget) {
   return state.classes_cache.GetOrCompute(
-      CacheKey("classes")
-          .Add(*estimator.table, estimator.bdm->config())
-          .Add(actions)
-          .Add(length)
-          .str(),
-      budget,
+      EstimatorKey("classes", estimator).Add(actions).Add(length).str(), budget,
       [&](WorkBudget& work)
           -> absl::StatusOr<std::shared_ptr<const StageClasses>> {
         absl::StatusOr<StageClasses> c =
@@ -67,11 +78,8 @@ absl::StatusOr<std::shared_ptr<const StageClasses>> CachedClasses(
 absl::StatusOr<std::shared_ptr<const AdmissibleSet>> CachedAdmissible(
     ServerState& state, const ResolvedEstimator& estimator, int actions,
     int length, double limit, AdmissibleMethod method, WorkBudget& budget) {
-  CacheKey key("admissible");
-  key.Add(*estimator.table, estimator.bdm->config())
-      .Add(actions)
-      .Add(length)
-      .Add(limit);
+  CacheKey key = EstimatorKey("admissible", estimator);
+  key.Add(actions).Add(length).Add(limit);
   if (method.search) key.Add("search").Add(method.margin);
   return state.admissible_cache.GetOrCompute(
       key.str(), budget,

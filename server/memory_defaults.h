@@ -1,6 +1,5 @@
-// The memory the server may count on, for the defaults of its caps: the
-// cgroup's limit (v2 memory.max or v1 memory.limit_in_bytes) when there is
-// one, else the machine's MemTotal; and the caps derived from it.
+// The defaults of the server's memory caps, derived from what the process
+// may count on (AvailableMemoryBytes, core/util/available_memory.h).
 #ifndef KPLAN_SERVER_MEMORY_DEFAULTS_H_
 #define KPLAN_SERVER_MEMORY_DEFAULTS_H_
 
@@ -11,10 +10,6 @@
 #include "server/server_state.h"
 
 namespace kplan::server {
-
-// Bytes available to this process (cgroup limit or MemTotal); 0 if neither
-// can be read.
-int64_t AvailableMemoryBytes();
 
 // Fills the caps left at 0 (their defaults): max_server_memory_bytes = 3/4
 // of AvailableMemoryBytes() (kUnknownMemoryServerBytes if unknown);

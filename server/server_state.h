@@ -11,17 +11,17 @@
 #include <functional>
 #include <memory>
 
+#include "core/cache/shared_cache.h"
 #include "core/complexity/ctm_table_set.h"
 #include "core/memory/chunk_pool.h"
+#include "core/memory/pool_releaser.h"
 #include "core/planning/admissible_set.h"
 #include "core/planning/completion_bound.h"
 #include "core/planning/dynamic_programming.h"
 #include "core/planning/stage_classes.h"
 #include "server/metrics.h"
-#include "server/pool_releaser.h"
 #include "server/server_limits.h"
 #include "server/server_memory.h"
-#include "server/shared_cache.h"
 
 namespace kplan::server {
 

@@ -4,6 +4,7 @@ target_sources(kplan_requests PRIVATE
   estimator_request.cc
   grid_request.cc
   scap_request.cc
+  search_request.cc
   start_states.cc)
 target_link_libraries(kplan_requests PUBLIC absl::status absl::statusor
   absl::strings absl::str_format absl::time)

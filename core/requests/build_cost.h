@@ -1,7 +1,9 @@
-// What building an automaton costs, known before it is built: the cap on
-// what it stores (|S| * |A| entries per layer) and the bytes of its tables,
-// and the callback through which the caller reserves those bytes before
-// anything that grows with them is allocated.
+// What a request's memory costs, known before any work: the cap on what an
+// automaton stores (|S| * |A| entries per layer) and the bytes of its
+// tables, the callback through which the caller reserves those bytes before
+// anything that grows with them is allocated, and the one memory rule every
+// request is held to (CheckMemory) with the rules of SolveOptimal, the
+// searches and SCAP built on it.
 //
 // Plain functions; thread-compatible.
 #ifndef KPLAN_CORE_REQUESTS_BUILD_COST_H_
@@ -11,6 +13,7 @@
 
 #include "absl/functional/function_ref.h"
 #include "absl/status/status.h"
+#include "absl/strings/str_format.h"
 #include "absl/strings/string_view.h"
 #include "core/automaton/automaton.h"
 
@@ -36,6 +39,33 @@ int64_t AutomatonTableBytes(int64_t states, int64_t actions, int64_t layers);
 
 // The same for a built automaton.
 int64_t AutomatonBytes(const Automaton& automaton);
+
+// The least a search or SCAP needs beside what it holds before it starts:
+// any room at all (one that then finds too little stops at its budget).
+inline constexpr int64_t kRoomForWork = 1;
+
+// The one memory rule: a request that needs more than its budget is
+// refused. `held`: what it holds before its work grows (the automaton, a
+// DP); `work`: the least its work needs beside (0 or kRoomForWork).
+// INVALID_ARGUMENT with `message` formatted from held and budget (in this
+// order; "%2$d" names the budget first) when held + work > budget.
+absl::Status CheckMemory(int64_t held, int64_t work, int64_t budget,
+                         const absl::FormatSpec<int64_t, int64_t>& message);
+
+// SolveOptimal's memory: the automaton and a DP of V_0 and the masks
+// (all it reads).
+int64_t SolveMemoryBytes(const Automaton& automaton);
+// SolveOptimal takes no search budget: it is held to `max_memory_bytes`,
+// the server's per-request cap (a stationary automaton's horizon is bounded
+// by the DP's memory, not by the size cap).
+absl::Status CheckSolveMemory(const Automaton& automaton,
+                              int64_t max_memory_bytes);
+// A search's budget must hold the automaton and its DP (with V_t for every
+// t when `keep_all_values`) and leave room for the search.
+absl::Status CheckSearchMemory(const Automaton& automaton, bool keep_all_values,
+                               int64_t budget);
+// SCAP's budget must hold the automaton and leave room for its work.
+absl::Status CheckScapMemory(const Automaton& automaton, int64_t budget);
 
 }  // namespace kplan
 

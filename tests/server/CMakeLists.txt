@@ -15,9 +15,6 @@ target_compile_definitions(server_test PRIVATE
   KPLAN_SERVER_BINARY="$<TARGET_FILE:kplan-server>")
 add_dependencies(server_test kplan-server)
 
-kplan_add_test(shared_cache_test SOURCES shared_cache_test.cc
-  LIBS kplan_service)
-
 kplan_add_test(cli_test SOURCES cli_test.cc
   LIBS kplan_server_test_support kplan_proto)
 target_compile_definitions(cli_test PRIVATE

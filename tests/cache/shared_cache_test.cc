@@ -2,7 +2,7 @@
 // handed to every waiter and not cached, LRU eviction within the byte budget,
 // waiters that leave on their own budget, and a computation cancelled (and
 // not cached) once every caller has left.
-#include "server/shared_cache.h"
+#include "core/cache/shared_cache.h"
 
 #include <atomic>
 #include <cmath>
@@ -14,10 +14,10 @@
 
 #include "absl/status/status.h"
 #include "absl/time/clock.h"
+#include "core/cache/cache_key.h"
 #include "gtest/gtest.h"
-#include "server/cache_key.h"
 
-namespace kplan::server {
+namespace kplan {
 namespace {
 
 using Cache = SharedCache<std::string>;
@@ -271,4 +271,4 @@ TEST(CacheKeyTest, DoublesOneUlpApartAndStringsDoNotCollide) {
 }
 
 }  // namespace
-}  // namespace kplan::server
+}  // namespace kplan

@@ -19,11 +19,10 @@
 // std::mutex and std::condition_variable rather than absl's: the system
 // abseil is not built with ThreadSanitizer, which then cannot see its locks,
 // while it intercepts the pthread calls beneath the std types.
-#ifndef KPLAN_SERVER_SHARED_CACHE_H_
-#define KPLAN_SERVER_SHARED_CACHE_H_
+#ifndef KPLAN_CORE_CACHE_SHARED_CACHE_H_
+#define KPLAN_CORE_CACHE_SHARED_CACHE_H_
 
 #include <atomic>
-#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <functional>
@@ -36,9 +35,10 @@
 #include "absl/container/flat_hash_map.h"
 #include "absl/functional/function_ref.h"
 #include "absl/status/statusor.h"
+#include "absl/time/time.h"
 #include "core/budget/work_budget.h"
 
-namespace kplan::server {
+namespace kplan {
 
 struct CacheStats {
   int64_t hits = 0;    // answered from the cache or a computation under way
@@ -54,9 +54,6 @@ class SharedCache {
   using Value = std::shared_ptr<const V>;
   using Compute = absl::FunctionRef<absl::StatusOr<Value>(WorkBudget&)>;
   using Size = absl::FunctionRef<size_t(const V&)>;
-
-  // How often a waiting caller checks its own budget.
-  static constexpr std::chrono::milliseconds kWaitPoll{5};
 
   // `on_lookup(hit)` (optional) is called for every lookup, without the
   // lock held: for metrics.
@@ -155,7 +152,9 @@ class SharedCache {
                              WorkBudget& caller) {
     std::unique_lock lock(mu_);
     while (!pending.done) {
-      computed_.wait_for(lock, kWaitPoll);
+      // As often as any budget polls its hook.
+      computed_.wait_for(lock,
+                         absl::ToChronoNanoseconds(WorkBudget::kPollInterval));
       if (pending.done) break;
       lock.unlock();
       absl::Status own = caller.Check();
@@ -210,6 +209,6 @@ class SharedCache {
   int64_t abandoned_ = 0;
 };
 
-}  // namespace kplan::server
+}  // namespace kplan
 
-#endif  // KPLAN_SERVER_SHARED_CACHE_H_
+#endif  // KPLAN_CORE_CACHE_SHARED_CACHE_H_

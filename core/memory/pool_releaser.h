@@ -2,8 +2,8 @@
 // `interval`, so search memory that no request needed for a whole interval
 // goes back to the system (an idle server shrinks to its live memory within
 // two intervals). Stops, without a last release, when destroyed.
-#ifndef KPLAN_SERVER_POOL_RELEASER_H_
-#define KPLAN_SERVER_POOL_RELEASER_H_
+#ifndef KPLAN_CORE_MEMORY_POOL_RELEASER_H_
+#define KPLAN_CORE_MEMORY_POOL_RELEASER_H_
 
 #include <chrono>
 #include <condition_variable>
@@ -13,7 +13,7 @@
 
 #include "core/memory/chunk_pool.h"
 
-namespace kplan::server {
+namespace kplan {
 
 class PoolReleaser {
  public:
@@ -54,6 +54,6 @@ class PoolReleaser {
   std::thread thread_;
 };
 
-}  // namespace kplan::server
+}  // namespace kplan
 
-#endif  // KPLAN_SERVER_POOL_RELEASER_H_
+#endif  // KPLAN_CORE_MEMORY_POOL_RELEASER_H_
