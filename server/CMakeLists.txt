@@ -1,18 +1,10 @@
 # kplan_service: maps kplan.v1 messages to core/ calls; owns limits and logs.
 add_library(kplan_service STATIC
-  admission.cc
-  automaton_mapping.cc
-  cached_values.cc
-  estimator_mapping.cc
-  memory_defaults.cc
+  mapping.cc
   metrics.cc
   planner_service.cc
-  planning_handlers.cc
   request_log.cc
-  request_sizes.cc
-  scap_handler.cc
-  search_mapping.cc
-  table_info.cc)
+  server_state.cc)
 find_package(prometheus-cpp CONFIG REQUIRED)
 # The core folders a request reaches; never core/ctm, the offline CTM builder
 # (tests/structure checks the binary).

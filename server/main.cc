@@ -48,10 +48,8 @@
 #include "grpcpp/ext/proto_server_reflection_plugin.h"
 #include "grpcpp/grpcpp.h"
 #include "grpcpp/health_check_service_interface.h"
-#include "server/memory_defaults.h"
 #include "server/metrics.h"
 #include "server/planner_service.h"
-#include "server/server_limits.h"
 #include "server/server_state.h"
 #include "server/table_dirs.h"
 #include "spdlog/sinks/stdout_color_sinks.h"
@@ -72,7 +70,7 @@ std::string AbslUnparseFlag(const CtmDirFlag& flag) {
   return flag.dir.value_or("");
 }
 
-// The flags' defaults (server_limits.h, server_state.h).
+// The flags' defaults (server_state.h).
 constexpr kplan::server::ServerLimits kDefaults = kplan::server::kDefaultLimits;
 constexpr kplan::server::CacheSizes kCaches{};
 

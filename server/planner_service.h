@@ -1,23 +1,29 @@
 // PlannerService: the kplan.v1.Planner gRPC service.
 //
-// A thin layer in the manner of gRPC's route_guide: each handler checks the
-// request against the server's limits, converts messages to core/ types,
-// calls core/, and converts the result back; streaming handlers loop "while
-// there is a result and the client has not cancelled". Shared state (tables,
-// limits, caches, search slots) lives in a ServerState whose members are
+// In the manner of gRPC's route_guide, each RPC method is its handler: it
+// maps the request to core's request specs (mapping.h; errors name the
+// field), refuses what does not fit the server's limits before any work,
+// admits the request by its cost (a search slot, its memory: ServerState),
+// runs core/ under the request's one WorkBudget and writes what the work
+// emits, then maps the result back. A search stream writes each sequence as
+// it is found and a Progress event every progress interval; writes block
+// while the client is not reading (HTTP/2 flow control), which pauses the
+// work instead of buffering results without bound, and a failed write
+// cancels it. Shared state lives in a ServerState whose members are
 // immutable or thread-safe, so handlers run concurrently on gRPC's threads.
 #ifndef KPLAN_SERVER_PLANNER_SERVICE_H_
 #define KPLAN_SERVER_PLANNER_SERVICE_H_
 
-#include <cstddef>
-#include <memory>
-
+#include "absl/status/status.h"
 #include "core/complexity/ctm_table_set.h"
 #include "kplan/v1/planner.grpc.pb.h"
-#include "server/server_limits.h"
+#include "server/metrics.h"
+#include "server/request_log.h"
 #include "server/server_state.h"
 
 namespace kplan::server {
+
+struct ValidSearch;
 
 class PlannerService final : public v1::Planner::Service {
  public:
@@ -49,27 +55,19 @@ class PlannerService final : public v1::Planner::Service {
                     const v1::PlanRequest* request,
                     grpc::ServerWriter<v1::PlanResponse>* writer) override;
 
-  const ServerState& state() const { return state_; }
-
  private:
-  // Polls the call's deadline and cancellation between sequences.
-  grpc::Status Estimate(grpc::ServerContext* context,
-                        const v1::EstimateComplexityRequest& request,
-                        v1::EstimateComplexityResponse* response) const;
+  // What Cops and Plan share: the request checked, and the search admitted,
+  // built from the caches and streamed.
+  template <typename Request>
+  absl::StatusOr<ValidSearch> CheckSearchRequest(const Request& request,
+                                                 SearchMode mode, double beta);
+  template <typename Response>
+  absl::Status StreamSearch(grpc::ServerContext* context, ValidSearch& valid,
+                            grpc::ServerWriter<Response>* writer,
+                            RequestLog& log);
 
   ServerState state_;
 };
-
-// Longest status message the server sends. The message travels in HTTP/2
-// trailers, which gRPC refuses past a few KiB (the caller would see
-// RESOURCE_EXHAUSTED "received initial metadata size exceeds limit" instead
-// of the real error). Messages quote user strings bounded (core/util/
-// quote.h); this cap is the last line of defence.
-inline constexpr size_t kMaxStatusMessageBytes = 1024;
-
-// absl::Status -> grpc::Status, keeping the code and the message (cut to
-// kMaxStatusMessageBytes, see Truncate() in core/util/quote.h).
-grpc::Status ToGrpc(const absl::Status& status);
 
 }  // namespace kplan::server
 

@@ -1,16 +1,40 @@
-// ServerState: what every request shares: the CTM tables (immutable), the
-// limits, the caches and the search slots. Built once at start-up; every
-// member is either immutable or thread-safe, so handlers on any thread use
-// it without further locking.
+// What the requests of kplan-server share, and what one holds while it
+// works:
+//
+//  * ServerLimits and CacheSizes: the caps it enforces and the caches'
+//    budgets, set once from flags at start-up, then read-only. The member
+//    initializers are the defaults, the flags' included (server/main.cc
+//    takes them from kDefaultLimits and CacheSizes{}): one place for each.
+//  * Capacity: a bound on units held at once (bytes of the server's memory,
+//    running searches), as admission control: a Lease that does not fit is
+//    refused at once rather than queued, so what is held never exceeds the
+//    bound. A request reserves its whole memory budget before it starts
+//    and its work is charged against that reservation (its WorkBudget), so
+//    none can outgrow it; a request that finds every search slot taken is
+//    turned away (RESOURCE_EXHAUSTED) instead of queueing behind searches
+//    that may run for minutes.
+//  * ServerState: the CTM tables (immutable), the limits, the caches of
+//    precomputed values (each a SharedCache, computed under the asking
+//    request's WorkBudget), the memory, the search slots and the chunk pool.
+//    Every member is immutable or thread-safe, so handlers on any thread
+//    use it without further locking.
+//  * Admission: a request's slot and memory, and the one budget its work
+//    polls; taken only after the request has been validated (an invalid
+//    request gets its INVALID_ARGUMENT even while the server is busy).
 #ifndef KPLAN_SERVER_SERVER_STATE_H_
 #define KPLAN_SERVER_SERVER_STATE_H_
 
-#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <memory>
+#include <string>
 
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "core/budget/work_budget.h"
 #include "core/cache/shared_cache.h"
 #include "core/complexity/ctm_table_set.h"
 #include "core/memory/chunk_pool.h"
@@ -19,11 +43,43 @@
 #include "core/planning/completion_bound.h"
 #include "core/planning/dynamic_programming.h"
 #include "core/planning/stage_classes.h"
+#include "core/requests/estimator_request.h"
+#include "core/requests/scap_request.h"
+#include "core/requests/search_request.h"
+#include "grpcpp/grpcpp.h"
 #include "server/metrics.h"
-#include "server/server_limits.h"
-#include "server/server_memory.h"
 
 namespace kplan::server {
+
+// What ResolveMemoryCaps derives the caps left at 0 from: the server's
+// bound when the machine's memory cannot be read, and the most one search
+// gets by default.
+inline constexpr int64_t kUnknownMemoryServerBytes = int64_t{16} << 30;
+inline constexpr int64_t kMaxDerivedSearchMemoryBytes = int64_t{4} << 30;
+
+struct ServerLimits {
+  int max_batch_sequences = 10000;
+  int max_sequence_length = 100000;
+  int max_message_bytes = 16 << 20;
+  // What an automaton stores: |S| * |A| entries per layer, one layer for a
+  // stationary automaton (every grid world), T + 1 layers otherwise.
+  int64_t max_automaton_size = int64_t{1} << 26;
+  // Per search: sequences handed out, node expansions, search memory (0:
+  // derived, see ResolveMemoryCaps).
+  int64_t max_results = 100000;
+  int64_t max_nodes = int64_t{1} << 30;
+  int64_t max_memory_bytes = 0;
+  // Searches (Cops, Plan, Scap) running at once; more get RESOURCE_EXHAUSTED.
+  int max_concurrent_searches = 8;
+  // Bound on the whole server: running requests' memory budgets + caches +
+  // the chunk pool (0: derived from the cgroup limit or the machine's
+  // memory, see ResolveMemoryCaps). Checked at admission.
+  int64_t max_server_memory_bytes = 0;
+  // Largest response message; checked (estimated) before work starts.
+  int64_t max_response_bytes = 16 << 20;
+};
+
+inline constexpr ServerLimits kDefaultLimits{};
 
 struct CacheSizes {
   size_t dp_bytes = size_t{256} << 20;
@@ -39,63 +95,148 @@ struct CacheSizes {
   size_t arena_prefault_bytes = 0;
 };
 
-struct ServerState {
-  // `metrics` must outlive the state.
-  ServerState(const CtmTableSet* tables, ServerLimits limits, CacheSizes caches,
-              Metrics* metrics)
-      : tables(tables),
-        limits(limits),
-        metrics(metrics),
-        dp_cache(caches.dp_bytes, Hook(metrics, "dp")),
-        classes_cache(caches.complexity_bytes / 2,
-                      Hook(metrics, "stage_classes")),
-        admissible_cache(caches.complexity_bytes / 4,
-                         Hook(metrics, "admissible_sets")),
-        bound_cache(caches.complexity_bytes / 4,
-                    Hook(metrics, "completion_bounds")),
-        slots(limits.max_concurrent_searches),
-        memory(RequestMemory(limits, caches)),
-        chunk_pool(std::make_shared<ChunkPool>(caches.arena_pool_bytes)),
-        pool_releaser(chunk_pool, caches.arena_pool_release) {
-    chunk_pool->Prefault(
-        std::min(caches.arena_prefault_bytes, caches.arena_pool_bytes));
-    metrics->SetArenaPoolSource([pool = chunk_pool] {
-      return static_cast<double>(pool->retained_bytes());
-    });
-  }
+// Fills the caps left at 0 (their defaults): max_server_memory_bytes = 3/4
+// of AvailableMemoryBytes() (kUnknownMemoryServerBytes if unknown);
+// max_memory_bytes = what is left after the caches and pool, shared by
+// max_concurrent_searches, at most kMaxDerivedSearchMemoryBytes.
+// INVALID_ARGUMENT naming the flag when the caches and pool do not fit in the
+// bound, or one search's cap does not fit in what is left.
+absl::Status ResolveMemoryCaps(ServerLimits& limits, const CacheSizes& caches);
 
-  const CtmTableSet* tables;
-  const ServerLimits limits;
-  Metrics* metrics;
-  // Keyed by the automaton's content.
-  SharedCache<DpSolution> dp_cache;
-  // Keyed by table, BDM config, |A| and stage length.
-  SharedCache<StageClasses> classes_cache;
-  // ... plus the limit.
-  SharedCache<AdmissibleSet> admissible_cache;
-  // Keyed by table, BDM config and final length.
-  SharedCache<CompletionBound> bound_cache;
-  // Searches running at once (--max_concurrent_searches), one unit each.
-  Capacity slots;
-  // What running requests may reserve in all.
-  ServerMemory memory;
-  // Shared by every search's node arena.
-  std::shared_ptr<ChunkPool> chunk_pool;
-  PoolReleaser pool_releaser;
+class Capacity {
+ public:
+  explicit Capacity(int64_t capacity) : capacity_(capacity) {}
 
-  // --max_server_memory_bytes less the caches' and the pool's budgets (may
-  // be <= 0: main refuses to start then).
-  static int64_t RequestMemory(const ServerLimits& limits,
-                               const CacheSizes& caches) {
-    return limits.max_server_memory_bytes -
-           static_cast<int64_t>(caches.dp_bytes + caches.complexity_bytes +
-                                caches.arena_pool_bytes);
-  }
+  // Holds `units` of `capacity` while alive; check ok() after construction.
+  // A null `capacity` bounds nothing: the lease holds nothing and is ok().
+  class Lease {
+   public:
+    Lease(Capacity* capacity, int64_t units);
+    ~Lease() {
+      if (ok_ && capacity_ != nullptr) capacity_->used_.fetch_sub(units_);
+    }
+    Lease(const Lease&) = delete;
+    Lease& operator=(const Lease&) = delete;
+    bool ok() const { return ok_; }
+    int64_t units() const { return units_; }
+
+   private:
+    Capacity* capacity_;
+    int64_t units_ = 0;
+    bool ok_ = false;
+  };
+
+  int64_t capacity() const { return capacity_; }
+  int64_t used() const { return used_.load(std::memory_order_relaxed); }
 
  private:
-  static std::function<void(bool)> Hook(Metrics* metrics, const char* name) {
-    return [metrics, name](bool hit) { metrics->RecordCache(name, hit); };
+  const int64_t capacity_;
+  std::atomic<int64_t> used_{0};
+};
+
+class ServerState {
+ public:
+  // `tables` and `metrics` must outlive the state.
+  ServerState(const CtmTableSet* tables, ServerLimits limits, CacheSizes caches,
+              Metrics* metrics);
+
+  const CtmTableSet* const tables;
+  const ServerLimits limits;
+  Metrics* const metrics;
+  // What running requests may reserve in all: --max_server_memory_bytes
+  // less the caches' and the pool's budgets.
+  Capacity memory;
+  // Searches running at once (--max_concurrent_searches), one unit each.
+  Capacity slots;
+  // Shared by every search's node arena.
+  const std::shared_ptr<ChunkPool> chunk_pool;
+
+  // The caps a request's budget is checked against.
+  BudgetCaps caps() const {
+    return {limits.max_results, limits.max_nodes, limits.max_memory_bytes};
   }
+
+  // Memory for building a request's automaton before it is admitted (a
+  // BuildReservation, core/requests/build_cost.h), held by `lease` until
+  // the caller hands it to Admission::Admit(). INVALID_ARGUMENT when it
+  // exceeds --max_memory_bytes (no budget could hold the automaton);
+  // RESOURCE_EXHAUSTED when the server's memory is in use, before anything
+  // is built.
+  absl::Status ReserveBuild(int64_t bytes,
+                            std::unique_ptr<Capacity::Lease>& lease);
+
+  // The shared precomputed values, computed under `budget` on a miss.
+  // The DP is keyed by the automaton's content (`content_key`) and
+  // keep_all_values (a DP without V_t for t >= 1 never reaches a caller
+  // that needs them).
+  absl::StatusOr<std::shared_ptr<const DpSolution>> Dp(
+      const Automaton& automaton, const std::string& content_key,
+      bool keep_all_values, WorkBudget& budget);
+  absl::StatusOr<std::shared_ptr<const CompletionBound>> Bound(
+      const BuiltEstimator& estimator, uint32_t length, WorkBudget& budget);
+  absl::StatusOr<std::shared_ptr<const AdmissibleSet>> Admissible(
+      const BuiltEstimator& estimator, int actions, int length, double limit,
+      const AdmissibleMethod& method, WorkBudget& budget);
+
+ private:
+  absl::StatusOr<std::shared_ptr<const StageClasses>> Classes(
+      const BuiltEstimator& estimator, int actions, int length,
+      WorkBudget& budget);
+
+  // Keyed by the automaton's content.
+  SharedCache<DpSolution> dp_cache_;
+  // Keyed by table, BDM config, |A| and stage length.
+  SharedCache<StageClasses> classes_cache_;
+  // ... plus the limit and the method.
+  SharedCache<AdmissibleSet> admissible_cache_;
+  // Keyed by table, BDM config and final length.
+  SharedCache<CompletionBound> bound_cache_;
+  PoolReleaser pool_releaser_;
+};
+
+class Admission {
+ public:
+  // `limits`: the request's budget (the deadline is the call's), whose
+  // memory is everything the request may allocate, reserved from
+  // state.memory and charged by its work (automaton, DP, search, SCAP) as
+  // it grows. `slot`: whether it takes a search slot. `build`: what building
+  // the request's automaton reserved (ReserveBuild), part of that memory:
+  // the admission keeps it and reserves only the rest. RESOURCE_EXHAUSTED
+  // naming the flag when no slot is free or the memory does not fit. The
+  // budget stops at the call's deadline, when the client cancels or the
+  // server cancels calls at shutdown (the context is polled at most every
+  // WorkBudget::kPollInterval), and at the memory.
+  static absl::StatusOr<std::unique_ptr<Admission>> Admit(
+      ServerState& state, grpc::ServerContext* context, WorkLimits limits,
+      bool slot, std::unique_ptr<Capacity::Lease> build);
+
+  WorkBudget& budget() { return *budget_; }
+
+ private:
+  Admission(ServerState& state, int64_t memory_bytes, bool slot,
+            std::unique_ptr<Capacity::Lease> build)
+      : slot_(slot ? &state.slots : nullptr, 1),
+        build_(std::move(build)),
+        memory_(&state.memory, memory_bytes) {}
+
+  Capacity::Lease slot_;
+  std::unique_ptr<Capacity::Lease> build_;
+  Capacity::Lease memory_;
+  std::unique_ptr<WorkBudget> budget_;
+};
+
+// Counts one search in kplan_active_searches while alive.
+class ActiveSearch {
+ public:
+  explicit ActiveSearch(Metrics* metrics) : metrics_(metrics) {
+    metrics_->active_searches().Increment();
+  }
+  ~ActiveSearch() { metrics_->active_searches().Decrement(); }
+  ActiveSearch(const ActiveSearch&) = delete;
+  ActiveSearch& operator=(const ActiveSearch&) = delete;
+
+ private:
+  Metrics* metrics_;
 };
 
 }  // namespace kplan::server

@@ -14,7 +14,7 @@
 #include "grpcpp/grpcpp.h"
 #include "kplan/v1/planner.grpc.pb.h"
 #include "server/planner_service.h"
-#include "server/server_limits.h"
+#include "server/server_state.h"
 #include "spdlog/spdlog.h"
 #include "support/test_tables.h"
 

@@ -36,7 +36,7 @@
 #include "kplan/v1/planner.grpc.pb.h"
 #include "server/metrics.h"
 #include "server/planner_service.h"
-#include "server/server_limits.h"
+#include "server/request_log.h"
 #include "server/server_state.h"
 #include "spdlog/spdlog.h"
 #include "support/test_tables.h"
