@@ -5,5 +5,6 @@ kplan_add_test(requests_test
     estimator_request_test.cc
     grid_request_test.cc
     scap_request_test.cc
+    search_request_test.cc
     start_states_test.cc
   LIBS kplan_test_support)
