@@ -17,7 +17,7 @@
 // A budget may have a parent: charges are made to both (a shared
 // computation charges the request that runs it), while stopping is the
 // child's own (a computation others wait on outlives its starter's
-// deadline; see server/shared_cache.h).
+// deadline; see core/cache/shared_cache.h).
 //
 // Thread-safe: Check, Charge, Release and Cancel may be called from any
 // number of threads. The parent must outlive the child.
