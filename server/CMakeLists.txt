@@ -1,23 +1,15 @@
 # kplan_service: maps kplan.v1 messages to core/ calls; owns limits and logs.
 add_library(kplan_service STATIC
-  admission.cc
-  automaton_mapping.cc
-  cached_values.cc
-  estimator_mapping.cc
-  memory_defaults.cc
+  mapping.cc
   metrics.cc
   planner_service.cc
-  planning_handlers.cc
   request_log.cc
-  request_sizes.cc
-  scap_handler.cc
-  search_mapping.cc
-  table_info.cc)
+  server_state.cc)
 find_package(prometheus-cpp CONFIG REQUIRED)
 # The core folders a request reaches; never core/ctm, the offline CTM builder
 # (tests/structure checks the binary).
 target_link_libraries(kplan_service PUBLIC kplan_requests kplan_planning kplan_maps
-  kplan_automaton kplan_complexity kplan_budget kplan_memory kplan_util
+  kplan_automaton kplan_complexity kplan_cache kplan_budget kplan_memory kplan_util
   kplan_proto spdlog::spdlog prometheus-cpp::pull absl::flat_hash_map
   absl::synchronization absl::status absl::statusor absl::strings)
 target_compile_definitions(kplan_service PRIVATE KPLAN_VERSION="${PROJECT_VERSION}")
