@@ -25,6 +25,12 @@ option(KPLAN_BUILD_BENCH "Build the benchmarks" ON)
 # something links them (core/CMakeLists.txt).
 set(KPLAN_MODULES "all" CACHE STRING
     "Core modules to build: all, or a list such as complexity;planning")
+# A build tree configured when the default was this list keeps it in its
+# cache, which would silently leave the newer folders' tests out.
+if(KPLAN_MODULES STREQUAL "complexity;ctm;automaton;maps;planning")
+  set(KPLAN_MODULES "all" CACHE STRING
+      "Core modules to build: all, or a list such as complexity;planning" FORCE)
+endif()
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
