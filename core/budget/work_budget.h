@@ -77,7 +77,7 @@ class WorkBudget {
   // Charge() without the stop check, here and in the parents.
   absl::Status Reserve(int64_t bytes, std::string_view what);
 
-  const WorkLimits limits_;
+  const WorkLimits limits_{};
   const std::atomic<bool>* const cancel_ = nullptr;
   const std::function<bool()> poll_;
   WorkBudget* const parent_ = nullptr;
