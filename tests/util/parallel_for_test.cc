@@ -57,7 +57,12 @@ TEST(ParallelForTest, PollingStopsAtAPrefix) {
       3, 0, runs.size(), stop,
       [&](int, uint64_t i) {
         runs[i].fetch_add(1);
-        if (i == 50) stop = true;
+        if (i == 50) {
+          stop = true;
+          // This worker runs until the caller has polled once: work that
+          // ends before the first poll interval would not be polled at all.
+          while (polls.load() == 0) std::this_thread::yield();
+        }
       },
       [&] { polls.fetch_add(1); }, absl::Milliseconds(1));
   EXPECT_GT(done, 50u);
