@@ -8,6 +8,7 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "core/maps/movingai.h"
+#include "proto/cell_mapping.h"
 
 namespace kplan::client {
 namespace {
@@ -64,11 +65,7 @@ std::vector<v1::Cell> BlockedCells(const v1::GridWorld& g) {
   if (g.map().empty()) return out;
   absl::StatusOr<GridMap> map = ParseMovingAiMap(g.map(), int64_t{1} << 40);
   if (!map.ok()) return out;
-  for (const Cell& c : map->obstacles) {
-    v1::Cell& cell = out.emplace_back();
-    cell.set_x(c.x);
-    cell.set_y(c.y);
-  }
+  for (const Cell& c : map->obstacles) out.push_back(ToProto(c));
   return out;
 }
 

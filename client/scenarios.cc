@@ -18,6 +18,7 @@
 #include "core/util/read_file.h"
 #include "kplan/v1/cli.pb.h"
 #include "kplan/v1/planner.grpc.pb.h"
+#include "proto/cell_mapping.h"
 
 namespace kplan::client {
 namespace {
@@ -66,13 +67,6 @@ std::string MapPathFor(const std::string& scen_path,
   const std::filesystem::path as_given = dir / map_name;
   if (std::filesystem::exists(as_given)) return as_given.string();
   return (dir / std::filesystem::path(map_name).filename()).string();
-}
-
-v1::Cell ToProto(Cell c) {
-  v1::Cell out;
-  out.set_x(c.x);
-  out.set_y(c.y);
-  return out;
 }
 
 std::vector<int> ActionsOf(const v1::Solution& s) {

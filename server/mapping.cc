@@ -366,13 +366,6 @@ std::vector<Cell> ToCore(
   return out;
 }
 
-v1::Cell ToProto(Cell cell) {
-  v1::Cell out;
-  out.set_x(cell.x);
-  out.set_y(cell.y);
-  return out;
-}
-
 v1::GridWorld GridAsBuilt(const ResolvedAutomaton& automaton) {
   if (automaton.map == nullptr) return ToProto(*automaton.grid);
   // A map's blocked cells travel as the map: never as a message per cell.

@@ -34,6 +34,7 @@
 #include "google/protobuf/descriptor.h"
 #include "google/protobuf/generated_enum_reflection.h"
 #include "kplan/v1/planner.pb.h"
+#include "proto/cell_mapping.h"
 #include "server/server_state.h"
 
 namespace kplan::server {
@@ -120,7 +121,6 @@ SearchRequest ToSearchRequest(const Request& request, SearchMode mode,
 
 std::vector<Cell> ToCore(
     const google::protobuf::RepeatedPtrField<v1::Cell>& cells);
-v1::Cell ToProto(Cell cell);
 // The grid as built for a response: every field explicit, no preset; the
 // map as given instead of the obstacles for a map. REQUIRES: automaton.grid.
 v1::GridWorld GridAsBuilt(const ResolvedAutomaton& automaton);
