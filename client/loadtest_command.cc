@@ -82,11 +82,7 @@ absl::StatusOr<v1::CopsRequest> BuildCops(const LoadtestFlags& flags) {
   if (!request.budget().has_max_results()) {
     request.mutable_budget()->set_max_results(30);
   }
-  if (flags.mode == "exact") request.set_mode(v1::COPS_MODE_EXACT);
-  if (flags.mode == "paper") request.set_mode(v1::COPS_MODE_PAPER);
-  if (request.mode() == v1::COPS_MODE_UNSPECIFIED) {
-    request.set_mode(v1::COPS_MODE_PAPER);
-  }
+  ApplyCopsModeFlag(flags.mode, &request);
   return request;
 }
 
@@ -373,9 +369,7 @@ void AddLoadtestCommand(CommandLine& line) {
   AddEstimatorFlags(command, &flags->estimator);
   AddBudgetFlags(command, &flags->budget, /*with_k=*/true);
   command.Group("Load");
-  command.Choice("mode", &flags->mode, {"paper", "exact"}, "paper or exact",
-                 "COPS mode: paper or exact (default: the spec's mode, else "
-                 "paper)");
+  AddCopsModeFlag(command, &flags->mode);
   command.Integer("streams", &flags->streams, 0,
                   "Concurrent COPS streams (default 8)");
   command.Number("unary_rate", &flags->unary_rate, 0.0,

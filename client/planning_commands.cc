@@ -407,13 +407,7 @@ int RunCops(const CopsFlags& flags, const CommonFlags& common,
       }
     }
   }
-  const std::string& mode = flags.mode;
-  if (mode == "paper" ||
-      (mode.empty() && request.mode() == v1::COPS_MODE_UNSPECIFIED)) {
-    request.set_mode(v1::COPS_MODE_PAPER);
-  } else if (mode == "exact") {
-    request.set_mode(v1::COPS_MODE_EXACT);
-  }
+  ApplyCopsModeFlag(flags.mode, &request);
   if (scenarios.given() && !scenarios.single()) {
     if (!flags.svg.empty()) {
       return UsageError(
@@ -593,8 +587,7 @@ void AddCopsCommand(CommandLine& line) {
   CopsFlags* flags = command.Runs(RunCops);
   AddSearchFlags(command, flags);
   command.Group("COPS");
-  command.Choice("mode", &flags->mode, {"paper", "exact"}, "paper or exact",
-                 "paper or exact (default: the spec's mode, else paper)");
+  AddCopsModeFlag(command, &flags->mode);
   command.Bool("bfs_path", &flags->bfs_path,
                "Also return the path a plain breadth-first search finds "
                "(include_bfs_path; grid worlds with the default horizon)");

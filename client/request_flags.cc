@@ -85,6 +85,19 @@ void AddBudgetFlags(Command& command, BudgetFlags* flags, bool with_k) {
                   "Search memory budget in bytes (default: the server's cap)");
 }
 
+void AddCopsModeFlag(Command& command, std::string* mode) {
+  command.Choice("mode", mode, {"paper", "exact"}, "paper or exact",
+                 "COPS mode: paper or exact (default: the spec's mode, else "
+                 "paper)");
+}
+
+void ApplyCopsModeFlag(const std::string& mode, v1::CopsRequest* request) {
+  if (mode == "exact") request->set_mode(v1::COPS_MODE_EXACT);
+  if (mode == "paper" || request->mode() == v1::COPS_MODE_UNSPECIFIED) {
+    request->set_mode(v1::COPS_MODE_PAPER);
+  }
+}
+
 absl::Status ParseCell(absl::string_view flag, absl::string_view text,
                        v1::Cell* cell) {
   std::vector<absl::string_view> parts = absl::StrSplit(text, ',');

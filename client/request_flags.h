@@ -58,6 +58,11 @@ struct BudgetFlags {
 void AddBudgetFlags(Command& command, BudgetFlags* flags, bool with_k);
 void ApplyBudgetFlags(const BudgetFlags& flags, v1::SearchBudget* budget);
 
+// --mode paper|exact of a COPS request (cops, loadtest); applied: the flag,
+// else the spec's mode, else paper.
+void AddCopsModeFlag(Command& command, std::string* mode);
+void ApplyCopsModeFlag(const std::string& mode, v1::CopsRequest* request);
+
 // Parses "X,Y" (1-based) into a cell; the error names `flag`.
 absl::Status ParseCell(absl::string_view flag, absl::string_view text,
                        v1::Cell* cell);
